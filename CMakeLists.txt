@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(spart VERSION 0.1.0 DESCRIPTION "Kinematics, dynamics and control of spacecraft-manipulator systems" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(SPART_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(SPART_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(SPART_BUILD_TOOLS "Build the host tools and libraries in src/ (JSON import, CLI)" ${PROJECT_IS_TOP_LEVEL})
+option(SPART_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# --- header-only core: depends on Eigen alone ---------------------------------------------
+add_library(spart INTERFACE)
+add_library(spart::spart ALIAS spart)
+target_include_directories(spart INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spart INTERFACE Eigen3::Eigen)
+target_compile_features(spart INTERFACE cxx_std_17)
+
+# Warnings for spart's own translation units (tests, tools, examples); not exported.
+add_library(spart_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(spart_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+endif()
+
+set(SPART_EXPORT_TARGETS spart)
+if(SPART_BUILD_TOOLS)
+  add_subdirectory(src)
+endif()
+if(SPART_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SPART_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install and package config ------------------------------------------------------------
+if(SPART_INSTALL)
+  install(DIRECTORY include/spart DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS ${SPART_EXPORT_TARGETS} EXPORT spartTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(SPART_CONFIG_DIR ${CMAKE_INSTALL_DATADIR}/cmake/spart)
+  install(EXPORT spartTargets NAMESPACE spart:: DESTINATION ${SPART_CONFIG_DIR})
+  if(TARGET spart_io)
+    set(SPART_HAS_IO TRUE)
+  else()
+    set(SPART_HAS_IO FALSE)
+  endif()
+  configure_package_config_file(cmake/spartConfig.cmake.in ${PROJECT_BINARY_DIR}/spartConfig.cmake
+    INSTALL_DESTINATION ${SPART_CONFIG_DIR})
+  # Header-only core: the version file must not pin the architecture.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/spartConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/spartConfig.cmake ${PROJECT_BINARY_DIR}/spartConfigVersion.cmake
+    DESTINATION ${SPART_CONFIG_DIR})
+endif()

@@ -1,0 +1,44 @@
+// spart/config.hpp - sizes, storage and basic Eigen aliases shared by every header.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+namespace spart {
+
+/// Size tag: the number is known only at run time (host tools that load any model).
+inline constexpr int Dynamic = Eigen::Dynamic;
+
+/// n + k for compile-time sizes, Dynamic stays Dynamic.
+constexpr int add_size(int n, int k) { return n == Dynamic ? Dynamic : n + k; }
+/// 6 * n + k, the size of stacked twists (Dynamic stays Dynamic).
+constexpr int twist_stack_size(int n, int k) { return n == Dynamic ? Dynamic : 6 * n + k; }
+
+/// std::array for a size known at compile time, std::vector for Dynamic: one text
+/// for both. A Dynamic array is sized once, when the model or workspace is built.
+template <class T, int Size>
+using Array = std::conditional_t<Size == Dynamic, std::vector<T>, std::array<T, static_cast<std::size_t>(Size == Dynamic ? 0 : Size)>>;
+
+template <class Scalar> using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+template <class Scalar> using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+template <class Scalar> using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+template <class Scalar> using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
+template <class Scalar, int N> using VectorN = Eigen::Matrix<Scalar, N, 1>;
+/// 6 x N block (manipulator Jacobian, joint-space columns).
+template <class Scalar, int N> using Matrix6N = Eigen::Matrix<Scalar, 6, N>;
+
+namespace detail {
+template <class T, int Size>
+void resize_if_dynamic(Array<T, Size>& a, int n) {
+  if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));
+  else (void)n;
+}
+template <class T, int Size>
+int array_size(const Array<T, Size>& a) { return static_cast<int>(a.size()); }
+}  // namespace detail
+
+}  // namespace spart

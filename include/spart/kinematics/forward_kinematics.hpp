@@ -1,0 +1,75 @@
+// spart/kinematics/forward_kinematics.hpp - poses of joints and links, joint axes,
+// inertias in the inertial frame and the system centre of mass (SPART: Kinematics, I_I,
+// Center_of_Mass; paper Eq. 2-3, 7-9).
+#pragma once
+
+#include "spart/kinematics/kinematics_data.hpp"
+#include "spart/model/model.hpp"
+#include "spart/spatial.hpp"
+
+namespace spart {
+
+/// Poses of every joint and link for the base pose (R0: base frame -> inertial, r0: base
+/// CoM, inertial) and joint variables qm. Outward pass over the tree, Eq. (2)-(3), (8).
+/// Non-finite inputs propagate as NaN to the outputs; nothing else happens.
+template <class Scalar, int N, int NB, class DerivedR, class Derivedr, class DerivedQ>
+void forward_kinematics(const Model<Scalar, N, NB>& model, const Eigen::MatrixBase<DerivedR>& R0,
+                        const Eigen::MatrixBase<Derivedr>& r0, const Eigen::MatrixBase<DerivedQ>& qm,
+                        KinematicsData<Scalar, N, NB>& data) noexcept {
+  data.R[0] = R0;
+  data.r[0] = r0;
+  const int nb = model.num_bodies();
+  for (int i = 1; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    // Joint frame, fixed on the parent link (Eq. 2).
+    data.R_joint[k].noalias() = data.R[p] * b.R_joint;
+    data.r_joint[k].noalias() = data.R[p] * b.p_joint;
+    data.r_joint[k] += data.r[p];
+    data.axis[k].noalias() = data.R_joint[k] * b.axis;  // Eq. (8)
+    // Link CoM frame after the joint motion (Eq. 3).
+    Vector3<Scalar> offset = b.p_com;
+    switch (b.joint) {
+      case JointType::revolute: {
+        const Matrix3<Scalar> Rq = axis_angle_rotation(b.axis, qm(b.coordinate));
+        const Matrix3<Scalar> RJq = data.R_joint[k] * Rq;
+        data.R[k].noalias() = RJq * b.R_com;
+        data.joint_to_com[k].noalias() = RJq * offset;
+        break;
+      }
+      case JointType::prismatic:
+        offset += b.axis * qm(b.coordinate);
+        [[fallthrough]];
+      case JointType::fixed:
+        data.R[k].noalias() = data.R_joint[k] * b.R_com;
+        data.joint_to_com[k].noalias() = data.R_joint[k] * offset;
+        break;
+    }
+    data.r[k] = data.r_joint[k] + data.joint_to_com[k];
+  }
+}
+
+/// Inertias about each CoM projected in the inertial frame, Eq. (9). Needs forward_kinematics.
+template <class Scalar, int N, int NB>
+void link_inertias(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data) noexcept {
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    data.inertia[k].noalias() = data.R[k] * model.bodies[k].inertia * data.R[k].transpose();
+  }
+}
+
+/// System centre of mass, Eq. (7). Needs forward_kinematics. A massless model gives NaN.
+template <class Scalar, int N, int NB>
+Vector3<Scalar> center_of_mass(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data) noexcept {
+  Vector3<Scalar> sum = Vector3<Scalar>::Zero();
+  Scalar mass(0);
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    sum += model.bodies[k].mass * data.r[k];
+    mass += model.bodies[k].mass;
+  }
+  return sum / mass;
+}
+
+}  // namespace spart

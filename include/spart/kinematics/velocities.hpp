@@ -1,0 +1,98 @@
+// spart/kinematics/velocities.hpp - twists and twist rates of every body (SPART:
+// DiffKinematics, Velocities, Accelerations; paper Eq. 10-11, 20-23).
+#pragma once
+
+#include "spart/kinematics/kinematics_data.hpp"
+#include "spart/model/model.hpp"
+
+namespace spart {
+
+/// Twist-propagation vector p_i of body i's joint (SPART pm(:,i), Eq. 11): the twist of
+/// body i per unit joint rate. Revolute [e; e x g], prismatic [0; e], fixed 0.
+template <class Scalar, int N, int NB>
+Vector6<Scalar> joint_twist_vector(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data,
+                                   int i) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  Vector6<Scalar> p = Vector6<Scalar>::Zero();
+  switch (model.bodies[k].joint) {
+    case JointType::revolute:
+      p.template head<3>() = data.axis[k];
+      p.template tail<3>() = data.axis[k].cross(data.joint_to_com[k]);
+      break;
+    case JointType::prismatic: p.template tail<3>() = data.axis[k]; break;
+    case JointType::fixed: break;
+  }
+  return p;
+}
+
+/// P0 = diag(R0, 1) (Eq. 20): t0 = P0 u0 with u0 = [body-frame angular rate; inertial CoM velocity].
+template <class Scalar, int N, int NB>
+Matrix6<Scalar> base_twist_matrix(const KinematicsData<Scalar, N, NB>& data) noexcept {
+  Matrix6<Scalar> P0 = Matrix6<Scalar>::Identity();
+  P0.template topLeftCorner<3, 3>() = data.R[0];
+  return P0;
+}
+
+/// Twists t_i = [omega_i; CoM velocity] of the base and every link (Eq. 21, 11), each
+/// propagated from its actual parent (correct on any tree). Needs forward_kinematics.
+template <class Scalar, int N, int NB, class Derived0, class DerivedM>
+void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
+                const Eigen::MatrixBase<Derived0>& u0, const Eigen::MatrixBase<DerivedM>& um) noexcept {
+  data.twist[0].template head<3>().noalias() = data.R[0] * u0.template head<3>();
+  data.twist[0].template tail<3>() = u0.template tail<3>();
+  for (int i = 1; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    const Vector3<Scalar> w_p = data.twist[p].template head<3>();
+    Vector3<Scalar> w = w_p;
+    // B_ij t_j: the angular velocity stays, the linear one gains omega x (r_i - r_j).
+    Vector3<Scalar> v = data.twist[p].template tail<3>() + w_p.cross(data.r[k] - data.r[p]);
+    if (b.joint == JointType::revolute) {
+      const Scalar qd = um(b.coordinate);
+      w += data.axis[k] * qd;
+      v += data.axis[k].cross(data.joint_to_com[k]) * qd;
+    } else if (b.joint == JointType::prismatic) {
+      v += data.axis[k] * um(b.coordinate);
+    }
+    data.twist[k] << w, v;
+  }
+}
+
+/// Twist rates (Eq. 22-23) for base acceleration u0dot = [body-frame angular acceleration;
+/// inertial CoM acceleration] and joint accelerations umdot. Needs velocities() for the same
+/// (u0, um): the twists it stored are used here.
+template <class Scalar, int N, int NB, class Derived0, class DerivedM, class Derived0d, class DerivedMd>
+void accelerations(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
+                   const Eigen::MatrixBase<Derived0>& u0, const Eigen::MatrixBase<DerivedM>& um,
+                   const Eigen::MatrixBase<Derived0d>& u0dot, const Eigen::MatrixBase<DerivedMd>& umdot) noexcept {
+  (void)u0;  // Omega_0 P_0 u0 = omega_0 x omega_0 = 0 in Eq. (22)
+  data.twist_rate[0].template head<3>().noalias() = data.R[0] * u0dot.template head<3>();
+  data.twist_rate[0].template tail<3>() = u0dot.template tail<3>();
+  for (int i = 1; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    const Vector3<Scalar> w_p = data.twist[p].template head<3>();
+    const Vector3<Scalar> dw_p = data.twist_rate[p].template head<3>();
+    const Vector3<Scalar> w = data.twist[k].template head<3>();
+    // B_ij tdot_j + Bdot_ij t_j
+    Vector3<Scalar> dw = dw_p;
+    Vector3<Scalar> a = data.twist_rate[p].template tail<3>() + dw_p.cross(data.r[k] - data.r[p]) +
+                        w_p.cross(data.twist[k].template tail<3>() - data.twist[p].template tail<3>());
+    // Omega_i p_i qdot_i + p_i qddot_i
+    if (b.joint == JointType::revolute) {
+      const Scalar qd = um(b.coordinate), qdd = umdot(b.coordinate);
+      const Vector3<Scalar>& e = data.axis[k];
+      const Vector3<Scalar> exg = e.cross(data.joint_to_com[k]);
+      dw += w.cross(e) * qd + e * qdd;
+      a += w.cross(exg) * qd + exg * qdd;
+    } else if (b.joint == JointType::prismatic) {
+      const Vector3<Scalar>& e = data.axis[k];
+      a += w.cross(e) * um(b.coordinate) + e * umdot(b.coordinate);
+    }
+    data.twist_rate[k] << dw, a;
+  }
+}
+
+}  // namespace spart

@@ -1,0 +1,31 @@
+# Shared by scripts/test and scripts/demo: install what is missing, configure, build.
+# Debian packages the build needs (Debian 12 names).
+SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev)
+
+spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
+
+# Install the packages that are missing; when not root, say exactly which ones.
+spart_install() {
+  local missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "spart: missing Debian packages: ${missing[*]}" >&2
+    echo "spart: install them with:  sudo apt-get install ${missing[*]}" >&2
+    return 1
+  fi
+  echo "spart: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq || { echo "spart: apt-get update failed" >&2; return 1; }
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null ||
+    { echo "spart: apt-get install ${missing[*]} failed" >&2; return 1; }
+}
+
+# Configure and build a preset (default: release).
+spart_build() {
+  local preset=${1:-release}
+  cmake --preset "$preset" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
+  cmake --build --preset "$preset" -j "$(nproc)" || { echo "spart: build ($preset) failed" >&2; return 1; }
+}

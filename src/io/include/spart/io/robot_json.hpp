@@ -1,0 +1,47 @@
+// spart/io/robot_json.hpp - models from SPART robot structs stored as JSON (host side).
+//
+// Layout: the `robot` object of SPART (links, joints, base_link, con; matrices as lists of
+// rows), as in the reference files: either that object itself or a file whose top level
+// has a "robot" member (and optionally "meta" with link_names / joint_names / base_link_name).
+#pragma once
+
+#include "spart/error.hpp"
+#include "spart/model/model.hpp"
+
+#include <string>
+#include <vector>
+
+namespace spart::io {
+
+/// A runtime-sized model with the names of its bodies and joints (index = body index;
+/// body 0 is the base, joint_names[0] is empty).
+struct NamedModel {
+  ModelXd model;
+  std::string name;
+  std::vector<std::string> body_names;
+  std::vector<std::string> joint_names;
+};
+
+/// A value or a message naming what is wrong. Host code reports, never aborts.
+template <class T>
+struct Loaded {
+  T value{};
+  std::string error;  ///< empty when ok
+  std::vector<std::string> warnings;  ///< accepted, but worth a look (each names the element)
+  bool ok() const { return error.empty(); }
+};
+
+/// Parse a SPART robot struct from JSON text. Every problem (malformed JSON, missing or
+/// mistyped field, wrong shape, NaN, bad numbering, physics) gives a message naming the element.
+/// SPART's own models include planar bodies that keep only I_zz and massless bodies with
+/// inertia; to load them as SPART does, mass properties need only be positive semi-definite
+/// (ValidationOptions::physical_inertia = false), and what the strict check finds is
+/// returned in `warnings`.
+Loaded<NamedModel> robot_from_json_text(const std::string& text);
+/// Same from a file.
+Loaded<NamedModel> robot_from_json_file(const std::string& path);
+
+/// "link 'Link_EE' (body 5): inertia: ..." for a validation error, using the model's names.
+std::string format_error(const Error& error, const NamedModel& named);
+
+}  // namespace spart::io

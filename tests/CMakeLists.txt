@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(spart_test_support STATIC support/reference.cpp)
+target_include_directories(spart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(spart_test_support PUBLIC spart::spart spart::io GTest::gtest spart_warnings)
+target_compile_definitions(spart_test_support PUBLIC
+  SPART_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Main suite: one file per header area.
+add_executable(spart_tests
+  attitude_test.cpp
+  model/validate_test.cpp
+  model/dh_test.cpp
+  kinematics/reference_test.cpp
+  kinematics/independent_test.cpp
+  kinematics/tree_test.cpp
+  kinematics/float_test.cpp
+  io/robot_json_test.cpp)
+target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
+gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
+
+# No heap allocation in any kinematics call: its own executable, because it replaces the
+# global operator new and routes Eigen's assertions (EIGEN_RUNTIME_NO_MALLOC) to a counter.
+add_executable(spart_no_allocation_test no_allocation_test.cpp)
+target_link_libraries(spart_no_allocation_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+gtest_discover_tests(spart_no_allocation_test DISCOVERY_TIMEOUT 60)
+
+# The core compiles and runs without exceptions and RTTI.
+add_executable(spart_no_exceptions_test no_exceptions_test.cpp)
+target_link_libraries(spart_no_exceptions_test PRIVATE spart::spart spart_warnings)
+target_compile_options(spart_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME spart_no_exceptions_test COMMAND spart_no_exceptions_test)
+
+# Consumers: find_package(spart CONFIG) from an install prefix, and add_subdirectory.
+add_test(NAME spart_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)

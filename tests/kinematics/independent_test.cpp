@@ -1,0 +1,134 @@
+// Kinematics by independent routes, on random trees (serial, branched at the base,
+// branched mid-arm, prismatic and fixed joints) and on SPART's reference models:
+// twists = N u, twist rates = N udot + Ndot u, and Jacobians, Ndot, Jdot and twist rates
+// against central finite differences along the motion.
+#include "../support/random_models.hpp"
+#include "../support/reference.hpp"
+
+#include <Eigen/Geometry>
+
+namespace spart::test {
+namespace {
+
+using Data = KinematicsData<double, Dynamic, Dynamic>;
+
+struct Motion {
+  const ModelXd& model;
+  RandomState s;
+
+  /// Configuration and velocity after time h along the motion (u0 angular part in the body frame).
+  void at(double h, Data& d) const {
+    const Eigen::Vector3d w = s.u0.head<3>() * h;
+    Eigen::Matrix3d R0 = s.R0;
+    if (w.norm() > 0) R0 = s.R0 * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    const Eigen::Vector3d r0 = s.r0 + h * s.u0.tail<3>();
+    const Eigen::VectorXd q = s.qm + h * s.um;
+    const Vector6<double> u0 = s.u0 + h * s.u0dot;
+    const Eigen::VectorXd um = s.um + h * s.umdot;
+    forward_kinematics(model, R0, r0, q, d);
+    velocities(model, d, u0, um);
+  }
+  /// Everything at h = 0, including twist rates.
+  Data now() const {
+    Data d(model);
+    at(0.0, d);
+    accelerations(model, d, s.u0, s.um, s.u0dot, s.umdot);
+    return d;
+  }
+  Eigen::VectorXd qdot() const {
+    Eigen::VectorXd u(6 + s.um.size());
+    u << s.u0, s.um;
+    return u;
+  }
+  Eigen::VectorXd qddot() const {
+    Eigen::VectorXd u(6 + s.um.size());
+    u << s.u0dot, s.umdot;
+    return u;
+  }
+};
+
+Eigen::VectorXd stacked(const Array<Vector6<double>, Dynamic>& v) {
+  Eigen::VectorXd out(6 * static_cast<Eigen::Index>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) out.segment<6>(6 * static_cast<Eigen::Index>(i)) = v[i];
+  return out;
+}
+
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+// Central differences with h = 1e-5 on quantities of order 1-10: truncation h^2/6 |f'''|
+// and round-off eps |f| / h (~2e-11 |f|). Measured worst case on these models and seeds:
+// 1.7e-10 relative to the largest entry; 1e-8 leaves a factor 60 for other compilers while
+// any wrong term (a missing velocity product is O(1e-1) relative) still fails.
+constexpr double kH = 1e-5;
+constexpr double kFdRel = 1e-8;
+// Exact identities evaluated in two different orders: round-off only (measured < 1e-15).
+constexpr double kExactRel = 1e-13;
+
+void check_all_routes(const ModelXd& model, std::mt19937& rng, const std::string& label) {
+  ASSERT_TRUE(validate(model, ValidationOptions{false}).ok()) << label;
+  const int nq = model.num_coordinates(), nb = model.num_bodies();
+  Motion m{model, random_state(rng, nq)};
+  const Data d = m.now();
+  Data plus(model), minus(model);
+  m.at(kH, plus);
+  m.at(-kH, minus);
+
+  // twists = N u; twist rates = N udot + Ndot u (Eq. 16, 24)
+  Eigen::MatrixXd Nm, Nd, Nplus, Nminus;
+  natural_orthogonal_complement(model, d, Nm);
+  natural_orthogonal_complement_derivative(model, d, Nd);
+  SPART_EXPECT_NEAR_REL(stacked(d.twist), Nm * m.qdot(), kExactRel, label + ": twists = N u");
+  SPART_EXPECT_NEAR_REL(stacked(d.twist_rate), Nm * m.qddot() + Nd * m.qdot(), kExactRel,
+                        label + ": twist rates = N udot + Ndot u");
+
+  // Ndot against dN/dt
+  natural_orthogonal_complement(model, plus, Nplus);
+  natural_orthogonal_complement(model, minus, Nminus);
+  SPART_EXPECT_NEAR_REL(Nd, (Nplus - Nminus) / (2 * kH), kFdRel, label + ": Ndot vs finite difference");
+
+  // twist rates against d(twist)/dt
+  SPART_EXPECT_NEAR_REL(stacked(d.twist_rate), (stacked(plus.twist) - stacked(minus.twist)) / (2 * kH), kFdRel,
+                        label + ": twist rates vs finite difference");
+
+  // Jacobian and its derivative of a point off the CoM on every body
+  for (int i = 0; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d local(0.3, -0.2, 0.15);
+    const Eigen::Vector3d p = point_on_body(d, i, local);
+    Matrix6<double> J0, J0d, J0p, J0m;
+    Eigen::Matrix<double, 6, Dynamic> Jm, Jmd, Jmp, Jmm;
+    jacobian(model, d, i, p, J0, Jm);
+    jacobian_derivative(model, d, i, p, J0d, Jmd);
+    Vector6<double> fd;
+    fd.head<3>() = rotation_vector(plus.R[k] * minus.R[k].transpose()) / (2 * kH);
+    fd.tail<3>() = (point_on_body(plus, i, local) - point_on_body(minus, i, local)) / (2 * kH);
+    const std::string where = label + " body " + std::to_string(i);
+    SPART_EXPECT_NEAR_REL(J0 * m.s.u0 + Jm * m.s.um, fd, kFdRel, where + ": J u vs finite difference");
+    jacobian(model, plus, i, point_on_body(plus, i, local), J0p, Jmp);
+    jacobian(model, minus, i, point_on_body(minus, i, local), J0m, Jmm);
+    SPART_EXPECT_NEAR_REL(J0d, (J0p - J0m) / (2 * kH), kFdRel, where + ": J0dot vs finite difference");
+    SPART_EXPECT_NEAR_REL(Jmd, (Jmp - Jmm) / (2 * kH), kFdRel, where + ": Jmdot vs finite difference");
+    // At the CoM the Jacobian gives the body's twist.
+    jacobian(model, d, i, d.r[k], J0, Jm);
+    SPART_EXPECT_NEAR_REL(J0 * m.s.u0 + Jm * m.s.um, d.twist[k], kExactRel, where + ": J(CoM) u = twist");
+  }
+}
+
+TEST(IndependentRoutes, RandomTrees) {
+  std::mt19937 rng(20261213);
+  for (const auto& t : topologies())
+    for (int trial = 0; trial < 3; ++trial)
+      check_all_routes(random_tree(t.parents, rng, JointMix::mixed, t.fixed), rng,
+                       std::string(t.name) + " trial " + std::to_string(trial));
+}
+
+TEST(IndependentRoutes, SpartReferenceModels) {
+  std::mt19937 rng(7);
+  for (const auto& name : reference_names()) check_all_routes(load_reference(name).robot.model, rng, name);
+}
+
+}  // namespace
+}  // namespace spart::test

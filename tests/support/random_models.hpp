@@ -1,0 +1,110 @@
+// Test support: random trees (serial, branched at the base, branched mid-arm, with
+// prismatic and fixed joints) with physical mass properties, and random states.
+#pragma once
+
+#include "spart/spart.hpp"
+
+#include <Eigen/Geometry>
+
+#include <random>
+#include <vector>
+
+namespace spart::test {
+
+inline Eigen::Matrix3d random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+inline Eigen::Vector3d random_vector(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  return {u(rng), u(rng), u(rng)};
+}
+
+/// Inertia of a box with random sides (so it is physical), turned by a random rotation.
+inline Eigen::Matrix3d random_inertia(std::mt19937& rng, double mass) {
+  std::uniform_real_distribution<double> side(0.05, 0.6);
+  const double a = side(rng), b = side(rng), c = side(rng);
+  const Eigen::Vector3d moments(mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12);
+  const Eigen::Matrix3d R = random_rotation(rng);
+  return R * moments.asDiagonal() * R.transpose();
+}
+
+enum class JointMix { revolute, mixed };
+
+/// A tree with the given parents (parents[i-1] = parent of body i). With JointMix::mixed,
+/// every third joint is prismatic and body 5 (if present and a leaf-carrying body) is fixed.
+inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, JointMix mix = JointMix::mixed,
+                           const std::vector<int>& fixed_bodies = {}) {
+  const int n = static_cast<int>(parents.size());
+  int nq = 0;
+  auto is_fixed = [&](int i) {
+    for (int f : fixed_bodies)
+      if (f == i) return true;
+    return false;
+  };
+  for (int i = 1; i <= n; ++i) nq += is_fixed(i) ? 0 : 1;
+  ModelXd m(n, nq);
+  std::uniform_real_distribution<double> mass(0.5, 20.0);
+  m.base().mass = 150.0;
+  m.base().inertia = random_inertia(rng, 150.0);
+  int q = 0;
+  for (int i = 1; i <= n; ++i) {
+    Body<double>& b = m.body(i);
+    b.parent = parents[static_cast<std::size_t>(i - 1)];
+    if (is_fixed(i)) {
+      b.joint = JointType::fixed;
+      b.coordinate = -1;
+    } else {
+      b.joint = (mix == JointMix::mixed && i % 3 == 0) ? JointType::prismatic : JointType::revolute;
+      b.coordinate = q++;
+    }
+    b.axis = random_vector(rng, 1.0).normalized();
+    b.R_joint = random_rotation(rng);
+    b.p_joint = random_vector(rng, 0.5);
+    b.R_com = random_rotation(rng);
+    b.p_com = random_vector(rng, 0.4);
+    b.mass = mass(rng);
+    b.inertia = random_inertia(rng, b.mass);
+  }
+  return m;
+}
+
+struct RandomState {
+  Eigen::Matrix3d R0;
+  Eigen::Vector3d r0;
+  Eigen::VectorXd qm, um, umdot;
+  Vector6<double> u0, u0dot;
+};
+
+inline RandomState random_state(std::mt19937& rng, int nq) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomState s;
+  s.R0 = random_rotation(rng);
+  s.r0 = random_vector(rng, 1.0);
+  s.qm = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
+  s.um = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
+  s.umdot = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
+  s.u0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  s.u0dot = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  return s;
+}
+
+/// The named topologies every independent-route test runs on.
+struct Topology {
+  const char* name;
+  std::vector<int> parents;
+  std::vector<int> fixed;
+};
+
+inline std::vector<Topology> topologies() {
+  return {
+      {"serial7", {0, 1, 2, 3, 4, 5, 6}, {}},
+      {"branched_at_base", {0, 1, 2, 0, 4, 5}, {}},
+      {"branched_mid_arm", {0, 1, 2, 3, 2, 5, 6, 3}, {}},  // arms start on links 2 and 3
+      {"with_fixed_joints", {0, 1, 2, 3, 4, 2, 6}, {1, 5}},
+  };
+}
+
+}  // namespace spart::test

@@ -1,0 +1,64 @@
+#include "reference.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace spart::test {
+
+std::string reference_dir() { return SPART_TEST_DATA_DIR "/spart_reference"; }
+
+std::string shared_dir() {
+  const std::filesystem::path p = std::filesystem::path(SPART_SOURCE_DIR) / ".." / "shared";
+  return std::filesystem::is_directory(p) ? p.string() : std::string();
+}
+
+const std::vector<std::string>& reference_names() {
+  static const std::vector<std::string> names = {"SC_3DoF", "kuka_iiwa", "ManiSat_2Arm_2_2", "DH_planar_4R"};
+  return names;
+}
+
+ReferenceFile load_reference(const std::string& name) {
+  ReferenceFile f;
+  f.name = name;
+  const std::string path = reference_dir() + "/" + name + ".json";
+  std::ifstream in(path);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  f.json = nlohmann::json::parse(buf.str());
+  auto loaded = io::robot_from_json_text(buf.str());
+  if (!loaded.ok()) ADD_FAILURE() << path << ": " << loaded.error;
+  f.robot = loaded.value;
+  return f;
+}
+
+Eigen::MatrixXd matrix(const nlohmann::json& v) {
+  if (v.is_number()) return Eigen::MatrixXd::Constant(1, 1, v.get<double>());
+  const auto rows = static_cast<Eigen::Index>(v.size());
+  const auto cols = rows ? static_cast<Eigen::Index>(v[0].size()) : 0;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c)
+      m(r, c) = v[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)].get<double>();
+  return m;
+}
+
+std::vector<Eigen::MatrixXd> stack(const nlohmann::json& v) {
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& m : v) out.push_back(matrix(m));
+  return out;
+}
+
+::testing::AssertionResult near_relative(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, double rel) {
+  if (actual.rows() != expected.rows() || actual.cols() != expected.cols())
+    return ::testing::AssertionFailure() << "shape " << actual.rows() << "x" << actual.cols() << " vs expected "
+                                         << expected.rows() << "x" << expected.cols();
+  const double scale = expected.size() ? expected.cwiseAbs().maxCoeff() : 0.0;
+  const double err = actual.size() ? (actual - expected).cwiseAbs().maxCoeff() : 0.0;
+  if (!(err <= rel * scale + 1e-300))
+    return ::testing::AssertionFailure() << "max abs error " << err << " > " << rel << " * max|expected| (" << scale
+                                         << ")\nactual:\n" << actual << "\nexpected:\n" << expected;
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace spart::test

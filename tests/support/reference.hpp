@@ -1,0 +1,41 @@
+// Test support: SPART's reference values (tests/data/spart_reference) and comparisons.
+#pragma once
+
+#include "spart/io/robot_json.hpp"
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace spart::test {
+
+/// Folder with the copies of SPART's reference files (set by CMake).
+std::string reference_dir();
+/// ../shared beside the checkout, or "" when absent.
+std::string shared_dir();
+
+struct ReferenceFile {
+  std::string name;
+  nlohmann::json json;
+  io::NamedModel robot;
+};
+
+/// Names of the four reference files, without extension.
+const std::vector<std::string>& reference_names();
+ReferenceFile load_reference(const std::string& name);
+
+/// A MATLAB matrix stored as a list of rows (or a scalar).
+Eigen::MatrixXd matrix(const nlohmann::json& v);
+/// A MATLAB a x b x n array stored as a list of n matrices.
+std::vector<Eigen::MatrixXd> stack(const nlohmann::json& v);
+
+/// max |a - b| <= rel * max|b| (+ a floor of 1e-300 so an all-zero reference needs an exact 0).
+::testing::AssertionResult near_relative(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, double rel);
+
+}  // namespace spart::test
+
+#define SPART_EXPECT_NEAR_REL(actual, expected, rel, what) \
+  EXPECT_TRUE(::spart::test::near_relative((actual), (expected), (rel))) << (what)
