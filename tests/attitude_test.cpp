@@ -1,1 +1,66 @@
-#include <gtest/gtest.h>
+// Attitude helpers: SPART's own numbers (Angles -> R0 in every reference state), round trips,
+// and the link to Eigen's quaternions.
+#include "support/reference.hpp"
+
+#include "spart/attitude.hpp"
+#include "spart/spatial.hpp"
+
+#include <random>
+
+namespace spart {
+namespace {
+
+TEST(Attitude, Angles321MatchesSpartOnEveryReferenceState) {
+  for (const auto& name : test::reference_names()) {
+    const auto f = test::load_reference(name);
+    for (const auto& st : f.json["states"]) {
+      const Eigen::Vector3d angles = test::matrix(st["inputs"]["Angles"]);
+      SPART_EXPECT_NEAR_REL(dcm_from_angles321(angles), test::matrix(st["inputs"]["R0"]), 1e-15, name);
+    }
+  }
+}
+
+Eigen::Matrix3d C1(double a) { return axis_angle_rotation(Eigen::Vector3d::UnitX().eval(), a).transpose(); }
+Eigen::Matrix3d C2(double a) { return axis_angle_rotation(Eigen::Vector3d::UnitY().eval(), a).transpose(); }
+Eigen::Matrix3d C3(double a) { return axis_angle_rotation(Eigen::Vector3d::UnitZ().eval(), a).transpose(); }
+
+TEST(Attitude, SequencesAreProductsOfElementaryDcms) {
+  const Eigen::Vector3d a(0.3, -0.7, 1.9);
+  SPART_EXPECT_NEAR_REL(dcm_from_angles321(a), C1(a(0)) * C2(a(1)) * C3(a(2)), 1e-15, "321");
+  SPART_EXPECT_NEAR_REL(dcm_from_angles123(a), C3(a(2)) * C2(a(1)) * C1(a(0)), 1e-15, "123");
+}
+
+TEST(Attitude, RoundTrips) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-3.1, 3.1), half(-1.5, 1.5);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d a(u(rng), half(rng), u(rng));
+    SPART_EXPECT_NEAR_REL(angles321_from_dcm(dcm_from_angles321(a)), a, 1e-12, "321");
+    SPART_EXPECT_NEAR_REL(angles123_from_dcm(dcm_from_angles123(a)), a, 1e-12, "123");
+    const Eigen::Matrix3d C = dcm_from_angles321(a);
+    const Quaternion4<double> q = quaternion_from_dcm(C);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-14);
+    SPART_EXPECT_NEAR_REL(dcm_from_quaternion(q), C, 1e-14, "quaternion");
+    Eigen::Vector3d axis;
+    double angle = 0;
+    euler_axis_from_dcm(C, axis, angle);
+    SPART_EXPECT_NEAR_REL(dcm_from_euler_axis(axis, angle), C, 1e-13, "Euler axis");
+    // SPART's DCM is the transpose of the active rotation that Eigen's quaternion represents.
+    SPART_EXPECT_NEAR_REL(to_eigen(q).toRotationMatrix(), C.transpose(), 1e-14, "to_eigen");
+    SPART_EXPECT_NEAR_REL(from_eigen(to_eigen(q)), q, 0.0, "from_eigen");
+  }
+}
+
+TEST(Attitude, EulerAxisIsThePassiveAxisAngle) {
+  const Eigen::Vector3d e = Eigen::Vector3d(1, -2, 0.5).normalized();
+  SPART_EXPECT_NEAR_REL(dcm_from_euler_axis(e, 0.8), Eigen::AngleAxisd(0.8, e).toRotationMatrix().transpose(), 1e-15,
+                        "Euler_DCM");
+  SPART_EXPECT_NEAR_REL(axis_angle_rotation(e, 0.8), Eigen::AngleAxisd(0.8, e).toRotationMatrix(), 1e-15, "active");
+  // Scalar-last: the quaternion of a rotation by a about e is [e sin(a/2); cos(a/2)].
+  const Quaternion4<double> q = quaternion_from_dcm(dcm_from_euler_axis(e, 0.8));
+  SPART_EXPECT_NEAR_REL(q.head<3>(), e * std::sin(0.4), 1e-15, "vector part");
+  EXPECT_NEAR(q(3), std::cos(0.4), 1e-15);
+}
+
+}  // namespace
+}  // namespace spart

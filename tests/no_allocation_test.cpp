@@ -1,1 +1,148 @@
+// Every kinematics call runs without touching the heap. Two nets: a counting global
+// operator new (std::vector, any new) and Eigen's EIGEN_RUNTIME_NO_MALLOC check, whose
+// assertion is routed to a counter so that it works in Release builds too.
+// This file is its own executable: the replaced operator new and eigen_assert apply to it alone.
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <atomic>
+namespace {
+std::atomic<int> eigen_assert_failures{0};
+}
+#define eigen_assert(x) \
+  do {                  \
+    if (!(x)) ++eigen_assert_failures; \
+  } while (false)
+
+#include "support/random_models.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<int> allocations{0};
+
+void* counted_alloc(std::size_t n) {
+  if (counting) ++allocations;
+  void* p = std::malloc(n ? n : 1);
+  if (!p) std::abort();
+  return p;
+}
+void* counted_aligned_alloc(std::size_t n, std::align_val_t a) {
+  if (counting) ++allocations;
+  const std::size_t al = static_cast<std::size_t>(a);
+  void* p = std::aligned_alloc(al, (n + al - 1) / al * al);
+  if (!p) std::abort();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_alloc(n); }
+void* operator new[](std::size_t n) { return counted_alloc(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace {
+
+/// Counts heap use (operator new and Eigen's malloc) while alive.
+class NoAllocation {
+ public:
+  NoAllocation() {
+    allocations = 0;
+    eigen_assert_failures = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    counting = true;
+  }
+  ~NoAllocation() { stop(); }
+  void stop() {
+    counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+  int heap_uses() const { return allocations + eigen_assert_failures; }
+};
+
+template <class Model, class Vq>
+int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot, Eigen::MatrixBase<Eigen::MatrixXd>* /*unused*/ = nullptr) {
+  using Scalar = typename Model::Scalar;
+  constexpr int N = Model::N, NB = Model::NB;
+  spart::KinematicsData<Scalar, N, NB> data(model);  // built outside the guard
+  const int n = model.num_links(), nq = model.num_coordinates();
+  spart::Matrix6<Scalar> J0, J0d;
+  spart::Matrix6N<Scalar, N> Jm(6, nq), Jmd(6, nq);
+  spart::NocMatrix<Scalar, N, NB> Nm(6 + 6 * n, 6 + nq), Nd(6 + 6 * n, 6 + nq);
+  const spart::Matrix3<Scalar> R0 = spart::dcm_from_angles321(spart::Vector3<Scalar>(Scalar(0.1), Scalar(-0.2), Scalar(0.3)));
+  const spart::Vector3<Scalar> r0(Scalar(0.1), Scalar(0.2), Scalar(0.3));
+  spart::Vector6<Scalar> u0, u0dot;
+  u0 << Scalar(0.1), Scalar(0.2), Scalar(0.3), Scalar(0.4), Scalar(0.5), Scalar(0.6);
+  u0dot = -u0;
+
+  NoAllocation guard;
+  spart::forward_kinematics(model, R0, r0, qm, data);
+  spart::link_inertias(model, data);
+  volatile Scalar sink = spart::center_of_mass(model, data).sum();
+  spart::velocities(model, data, u0, um);
+  spart::accelerations(model, data, u0, um, u0dot, umdot);
+  for (int i = 0; i <= n; ++i) {
+    const spart::Vector3<Scalar> p = spart::point_on_body(data, i, spart::Vector3<Scalar>(Scalar(0.1), Scalar(0), Scalar(0)));
+    spart::jacobian(model, data, i, p, J0, Jm);
+    spart::jacobian_derivative(model, data, i, p, J0d, Jmd);
+    sink = sink + spart::joint_twist_vector(model, data, i).sum();
+  }
+  sink = sink + spart::base_twist_matrix(data).sum();
+  spart::natural_orthogonal_complement(model, data, Nm);
+  spart::natural_orthogonal_complement_derivative(model, data, Nd);
+  if constexpr (NB != spart::Dynamic) sink = sink + static_cast<Scalar>(spart::validate(model).ok());
+  const spart::Quaternion4<Scalar> q = spart::quaternion_from_dcm(R0);
+  sink = sink + spart::dcm_from_quaternion(q).sum() + spart::angles321_from_dcm(R0).sum();
+  (void)sink;
+  guard.stop();
+  return guard.heap_uses();
+}
+
+TEST(NoAllocation, GuardSeesHeapUse) {  // the net itself can fail
+  NoAllocation guard;
+  auto* v = new std::vector<double>(100);
+  Eigen::MatrixXd m(20, 20);
+  m.setZero();
+  guard.stop();
+  delete v;
+  EXPECT_GE(guard.heap_uses(), 3);  // two news and one Eigen malloc
+}
+
+TEST(NoAllocation, FixedSizeNpsArmDoubleAndFloat) {
+  const auto arm = spart::nps_arm();
+  const Eigen::Vector4d q(0.1, 0.2, 0.3, 0.4);
+  EXPECT_EQ(run_kinematics(arm.model, q, q, q), 0);
+  const auto arm_f = spart::nps_arm<float>();
+  const Eigen::Vector4f qf(0.1f, 0.2f, 0.3f, 0.4f);
+  EXPECT_EQ(run_kinematics(arm_f.model, qf, qf, qf), 0);
+}
+
+TEST(NoAllocation, FixedSizeTreeWithFixedJoints) {
+  std::mt19937 rng(5);
+  const auto fixed = spart::resize_model<5, 7>(spart::test::random_tree({0, 1, 2, 3, 4, 2, 6}, rng,
+                                                                          spart::test::JointMix::mixed, {1, 5}));
+  ASSERT_TRUE(fixed.ok());
+  const Eigen::Matrix<double, 5, 1> q = Eigen::Matrix<double, 5, 1>::Constant(0.3);
+  EXPECT_EQ(run_kinematics(fixed.value, q, q, q), 0);
+}
+
+TEST(NoAllocation, RuntimeSizedModelAllocatesOnlyWhenBuilt) {
+  std::mt19937 rng(6);
+  const spart::ModelXd model = spart::test::random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.3);
+  EXPECT_EQ(run_kinematics(model, q, q, q), 0);
+}
+
+}  // namespace

@@ -1,1 +1,30 @@
-int main(){return 0;}
+// Built with -fno-exceptions -fno-rtti: the whole core compiles and runs without them.
+// Checks the NPS arm against closed forms and exits non-zero on any mismatch.
+#include <spart/spart.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+int main() {
+  const auto arm = spart::nps_arm();
+  if (!spart::validate(arm.model).ok()) return 1;
+  spart::KinematicsData<double, 4> d(arm.model);
+  const double q1 = 0.3, q2 = -0.4, q3 = 0.2, q4 = 0.1;
+  spart::forward_kinematics(arm.model, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                            Eigen::Vector4d(q1, q2, q3, q4), d);
+  // Planar closed form of the tip: x = 0.375 + 0.5 (c1 + c12 + c123 + c1234).
+  const double x = 0.375 + 0.5 * (std::cos(q1) + std::cos(q1 + q2) + std::cos(q1 + q2 + q3) + std::cos(q1 + q2 + q3 + q4));
+  const double y = 0.5 * (std::sin(q1) + std::sin(q1 + q2) + std::sin(q1 + q2 + q3) + std::sin(q1 + q2 + q3 + q4));
+  const Eigen::Vector3d tip = spart::point_on_body(d, 4, arm.end_effector.p);
+  std::printf("tip (%.12f, %.12f), closed form (%.12f, %.12f)\n", tip.x(), tip.y(), x, y);
+  if (std::abs(tip.x() - x) > 1e-12 || std::abs(tip.y() - y) > 1e-12) return 2;
+  // The float model, as on a Cortex-M4F.
+  const auto arm_f = spart::nps_arm<float>();
+  spart::KinematicsData<float, 4> df(arm_f.model);
+  spart::forward_kinematics(arm_f.model, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(),
+                            Eigen::Vector4f(0.3f, -0.4f, 0.2f, 0.1f), df);
+  const Eigen::Vector3f tip_f = spart::point_on_body(df, 4, arm_f.end_effector.p);
+  if (std::abs(static_cast<double>(tip_f.x()) - x) > 1e-5) return 3;
+  std::puts("no-exceptions build OK");
+  return 0;
+}

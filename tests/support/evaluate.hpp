@@ -65,8 +65,8 @@ Outputs evaluate_kinematics(const Model& model, const State& s) {
   m["P0"] = base_twist_matrix(data).template cast<double>();
   m["r_com"] = center_of_mass(model, data).template cast<double>();
 
-  Matrix6<Scalar> J0, J0dot;
-  Matrix6N<Scalar, N> Jm(6, nq), Jmdot(6, nq);
+  Matrix6<Scalar> J0 = Matrix6<Scalar>::Zero(), J0dot = Matrix6<Scalar>::Zero();
+  Matrix6N<Scalar, N> Jm = Matrix6N<Scalar, N>::Zero(6, nq), Jmdot = Matrix6N<Scalar, N>::Zero(6, nq);
   jacobian(model, data, n, data.r[static_cast<std::size_t>(n)], J0, Jm);
   jacobian_derivative(model, data, n, data.r[static_cast<std::size_t>(n)], J0dot, Jmdot);
   m["J0"] = J0.template cast<double>();

@@ -55,7 +55,8 @@ void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>
     } else if (b.joint == JointType::prismatic) {
       v += data.axis[k] * um(b.coordinate);
     }
-    data.twist[k] << w, v;
+    data.twist[k].template head<3>() = w;
+    data.twist[k].template tail<3>() = v;
   }
 }
 
@@ -91,7 +92,8 @@ void accelerations(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, 
       const Vector3<Scalar>& e = data.axis[k];
       a += w.cross(e) * um(b.coordinate) + e * umdot(b.coordinate);
     }
-    data.twist_rate[k] << dw, a;
+    data.twist_rate[k].template head<3>() = dw;
+    data.twist_rate[k].template tail<3>() = a;
   }
 }
 
