@@ -20,15 +20,7 @@ TEST(FloatInstantiation, SevenJointArmAgreesWithDouble) {
   const Model<float, 7, 7> model_f = fixed.value.cast<float>();
   ASSERT_TRUE(validate(model_f, ValidationOptions{false}).ok());
   for (const auto& st : f.json["states"]) {
-    const auto& in = st["inputs"];
-    State s;
-    s.R0 = matrix(in["R0"]);
-    s.r0 = matrix(in["r0"]);
-    s.qm = matrix(in["qm"]);
-    s.um = matrix(in["um"]);
-    s.umdot = matrix(in["umdot"]);
-    s.u0 = matrix(in["u0"]);
-    s.u0dot = matrix(in["u0dot"]);
+    const State s = state_from_inputs(st["inputs"]);
     const Outputs d = evaluate_kinematics(fixed.value, s);
     const Outputs fl = evaluate_kinematics(model_f, s);
     for (const auto& [key, value] : d.mat) SPART_EXPECT_NEAR_REL(fl.mat.at(key), value, kFloatRel, "float " + key);

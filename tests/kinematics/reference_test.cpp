@@ -14,18 +14,6 @@ namespace {
 // equivalent evaluation order stays well below 1e-12. The issue asks for 1e-10.
 constexpr double kRel = 1e-10;
 
-State state_of(const nlohmann::json& in) {
-  State s;
-  s.R0 = matrix(in["R0"]);
-  s.r0 = matrix(in["r0"]);
-  s.qm = matrix(in["qm"]);
-  s.um = matrix(in["um"]);
-  s.umdot = matrix(in["umdot"]);
-  s.u0 = matrix(in["u0"]);
-  s.u0dot = matrix(in["u0dot"]);
-  return s;
-}
-
 const char* const kMatrixOutputs[] = {"rJ", "rL", "e", "g", "t0", "tL", "t0dot", "tLdot", "I0", "P0", "pm",
                                       "N", "Ndot", "r_com", "J0", "Jm", "J0dot", "Jmdot"};
 const char* const kStackOutputs[] = {"RJ", "RL", "Im"};
@@ -46,7 +34,7 @@ void check_file(const ReferenceFile& f, const Model& model, const std::string& l
   const auto& states = f.json["states"];
   ASSERT_EQ(states.size(), 3u);
   for (std::size_t k = 0; k < states.size(); ++k) {
-    const State s = state_of(states[k]["inputs"]);
+    const State s = state_from_inputs(states[k]["inputs"]);
     compare_all(evaluate_kinematics(model, s), states[k]["outputs"], kRel,
                 f.name + " state " + std::to_string(k + 1) + " (" + label + ")");
   }

@@ -49,6 +49,18 @@ std::vector<Eigen::MatrixXd> stack(const nlohmann::json& v) {
   return out;
 }
 
+State state_from_inputs(const nlohmann::json& in) {
+  State s;
+  s.R0 = matrix(in["R0"]);
+  s.r0 = matrix(in["r0"]);
+  s.qm = matrix(in["qm"]);
+  s.um = matrix(in["um"]);
+  s.umdot = matrix(in["umdot"]);
+  s.u0 = matrix(in["u0"]);
+  s.u0dot = matrix(in["u0dot"]);
+  return s;
+}
+
 ::testing::AssertionResult near_relative(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, double rel) {
   if (actual.rows() != expected.rows() || actual.cols() != expected.cols())
     return ::testing::AssertionFailure() << "shape " << actual.rows() << "x" << actual.cols() << " vs expected "

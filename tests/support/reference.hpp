@@ -1,6 +1,7 @@
 // Test support: SPART's reference values (tests/data/spart_reference) and comparisons.
 #pragma once
 
+#include "evaluate.hpp"
 #include "spart/io/robot_json.hpp"
 
 #include <Eigen/Core>
@@ -31,6 +32,9 @@ ReferenceFile load_reference(const std::string& name);
 Eigen::MatrixXd matrix(const nlohmann::json& v);
 /// A MATLAB a x b x n array stored as a list of n matrices.
 std::vector<Eigen::MatrixXd> stack(const nlohmann::json& v);
+
+/// The inputs (R0, r0, qm, um, umdot, u0, u0dot) of one reference state.
+State state_from_inputs(const nlohmann::json& inputs);
 
 /// max |a - b| <= rel * max|b| (+ a floor of 1e-300 so an all-zero reference needs an exact 0).
 ::testing::AssertionResult near_relative(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected, double rel);
