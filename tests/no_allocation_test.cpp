@@ -73,7 +73,7 @@ class NoAllocation {
 };
 
 template <class Model, class Vq>
-int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot, Eigen::MatrixBase<Eigen::MatrixXd>* /*unused*/ = nullptr) {
+int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot) {
   using Scalar = typename Model::Scalar;
   constexpr int N = Model::N, NB = Model::NB;
   spart::KinematicsData<Scalar, N, NB> data(model);  // built outside the guard

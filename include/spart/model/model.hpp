@@ -67,7 +67,6 @@ struct Model {
   static_assert((N == Dynamic) == (NB == Dynamic), "N and NB are both fixed or both Dynamic");
 
   Array<Body<Scalar>, add_size(NB, 1)> bodies{};  ///< index 0 is the base
-  int num_coordinates_ = N == Dynamic ? 0 : N;
 
   Model() = default;
   /// Runtime-sized model (N = NB = Dynamic): allocates here, never in an algorithm.
@@ -104,6 +103,9 @@ struct Model {
     if constexpr (NB2 == Dynamic) return Model<S2, N2, NB2>(num_links(), num_coordinates());
     else return Model<S2, N2, NB2>();
   }
+
+ private:
+  int num_coordinates_ = N == Dynamic ? 0 : N;
 };
 
 template <class Scalar> using ModelX = Model<Scalar, Dynamic, Dynamic>;
