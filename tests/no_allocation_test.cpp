@@ -92,7 +92,7 @@ int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umd
   spart::link_inertias(model, data);
   volatile Scalar sink = spart::center_of_mass(model, data).sum();
   spart::velocities(model, data, u0, um);
-  spart::accelerations(model, data, u0, um, u0dot, umdot);
+  spart::accelerations(model, data, um, u0dot, umdot);
   for (int i = 0; i <= n; ++i) {
     const spart::Vector3<Scalar> p = spart::point_on_body(data, i, spart::Vector3<Scalar>(Scalar(0.1), Scalar(0), Scalar(0)));
     spart::jacobian(model, data, i, p, J0, Jm);

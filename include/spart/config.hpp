@@ -37,8 +37,6 @@ void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));
   else (void)n;
 }
-template <class T, int Size>
-int array_size(const Array<T, Size>& a) { return static_cast<int>(a.size()); }
 }  // namespace detail
 
 }  // namespace spart

@@ -3,6 +3,8 @@
 
 #include "spart/config.hpp"
 
+#include <Eigen/Geometry>
+
 namespace spart {
 
 /// Skew-symmetric (cross-product) matrix: skew(a) * b == a.cross(b). SPART: SkewSym.
@@ -19,15 +21,7 @@ Matrix3<typename Derived::Scalar> skew(const Eigen::MatrixBase<Derived>& a) noex
 /// Rotation matrix (active: child-to-parent components) of `angle` about the unit `axis`.
 template <class Scalar>
 Matrix3<Scalar> axis_angle_rotation(const Vector3<Scalar>& axis, Scalar angle) noexcept {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(angle), s = sin(angle), v = Scalar(1) - c;
-  const Scalar x = axis(0), y = axis(1), z = axis(2);
-  Matrix3<Scalar> r;
-  r << c + x * x * v, x * y * v - z * s, x * z * v + y * s,
-       y * x * v + z * s, c + y * y * v, y * z * v - x * s,
-       z * x * v - y * s, z * y * v + x * s, c + z * z * v;
-  return r;
+  return Eigen::AngleAxis<Scalar>(angle, axis).toRotationMatrix();
 }
 
 }  // namespace spart

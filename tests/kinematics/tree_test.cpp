@@ -8,7 +8,7 @@ namespace {
 
 /// SPART's rule (parent = i - 1 for every link not on the base), for contrast only.
 Eigen::VectorXd twists_with_previous_link_as_parent(const ModelXd& model, const KinematicsData<double, Dynamic, Dynamic>& d,
-                                                    const Vector6<double>& u0, const Eigen::VectorXd& um) {
+                                                    const Eigen::VectorXd& um) {
   Eigen::VectorXd t(6 * model.num_bodies());
   t.head<6>() = d.twist[0];
   for (int i = 1; i < model.num_bodies(); ++i) {
@@ -19,7 +19,6 @@ Eigen::VectorXd twists_with_previous_link_as_parent(const ModelXd& model, const 
     if (model.body(i).moves()) ti += joint_twist_vector(model, d, i) * um(model.body(i).coordinate);
     t.segment<6>(6 * i) = ti;
   }
-  (void)u0;
   return t;
 }
 
@@ -41,7 +40,7 @@ TEST(BranchFromNonBaseLink, TwistsFollowTheRealParent) {
   for (int i = 0; i < model.num_bodies(); ++i) ours.segment<6>(6 * i) = d.twist[static_cast<std::size_t>(i)];
   SPART_EXPECT_NEAR_REL(ours, reference, 1e-13, "twists on the branched tree");
   // The topology really exercises the case: the i-1 rule is off by O(1) on bodies 5 and 8.
-  const Eigen::VectorXd wrong = twists_with_previous_link_as_parent(model, d, s.u0, s.um);
+  const Eigen::VectorXd wrong = twists_with_previous_link_as_parent(model, d, s.um);
   EXPECT_GT((wrong - reference).segment<6>(6 * 5).norm(), 1e-2);
   EXPECT_GT((wrong - reference).segment<6>(6 * 8).norm(), 1e-2);
   // Bodies before the branch are unaffected by either rule.
@@ -60,13 +59,13 @@ TEST(BranchFromNonBaseLink, FixedAndRuntimeSizedModelsAgreeBitForBit) {
   forward_kinematics(fixed.value, s.R0, s.r0, Eigen::Matrix<double, 8, 1>(s.qm), df);
   velocities(model, dd, s.u0, s.um);
   velocities(fixed.value, df, s.u0, Eigen::Matrix<double, 8, 1>(s.um));
-  accelerations(model, dd, s.u0, s.um, s.u0dot, s.umdot);
-  accelerations(fixed.value, df, s.u0, Eigen::Matrix<double, 8, 1>(s.um), s.u0dot, Eigen::Matrix<double, 8, 1>(s.umdot));
+  accelerations(model, dd, s.um, s.u0dot, s.umdot);
+  accelerations(fixed.value, df, Eigen::Matrix<double, 8, 1>(s.um), s.u0dot, Eigen::Matrix<double, 8, 1>(s.umdot));
   for (std::size_t i = 0; i < 9; ++i) {
-    // Same operations in the same order: equal to the last bit (up to FMA contraction choices).
-    EXPECT_LE((dd.r[i] - df.r[i]).cwiseAbs().maxCoeff(), 1e-15) << i;
-    EXPECT_LE((dd.twist[i] - df.twist[i]).cwiseAbs().maxCoeff(), 1e-14) << i;
-    EXPECT_LE((dd.twist_rate[i] - df.twist_rate[i]).cwiseAbs().maxCoeff(), 1e-14) << i;
+    // Same operations in the same order on 3-vectors: equal to the last bit.
+    EXPECT_EQ(dd.r[i], df.r[i]) << i;
+    EXPECT_EQ(dd.twist[i], df.twist[i]) << i;
+    EXPECT_EQ(dd.twist_rate[i], df.twist_rate[i]) << i;
   }
 }
 

@@ -37,7 +37,7 @@ Outputs evaluate_kinematics(const Model& model, const State& s) {
   forward_kinematics(model, R0, r0, qm, data);
   link_inertias(model, data);
   velocities(model, data, u0, um);
-  accelerations(model, data, u0, um, u0dot, umdot);
+  accelerations(model, data, um, u0dot, umdot);
 
   const int n = model.num_links(), nq = model.num_coordinates();
   Outputs o;

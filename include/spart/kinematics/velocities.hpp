@@ -60,14 +60,15 @@ void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>
   }
 }
 
-/// Twist rates (Eq. 22-23) for base acceleration u0dot = [body-frame angular acceleration;
+/// Twist rates (Eq. 22-23) for joint rates um, base acceleration u0dot = [body-frame angular acceleration;
 /// inertial CoM acceleration] and joint accelerations umdot. Needs velocities() for the same
-/// (u0, um): the twists it stored are used here.
-template <class Scalar, int N, int NB, class Derived0, class DerivedM, class Derived0d, class DerivedMd>
+/// (u0, um): the twists it stored are used here (SPART's Accelerations also takes u0; it is
+/// not needed).
+template <class Scalar, int N, int NB, class DerivedM, class Derived0d, class DerivedMd>
 void accelerations(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
-                   const Eigen::MatrixBase<Derived0>& u0, const Eigen::MatrixBase<DerivedM>& um,
+                   const Eigen::MatrixBase<DerivedM>& um,
                    const Eigen::MatrixBase<Derived0d>& u0dot, const Eigen::MatrixBase<DerivedMd>& umdot) noexcept {
-  (void)u0;  // Omega_0 P_0 u0 = omega_0 x omega_0 = 0 in Eq. (22)
+  // Eq. (22): Omega_0 P_0 u0 = omega_0 x omega_0 = 0, so the base needs no velocity term.
   data.twist_rate[0].template head<3>().noalias() = data.R[0] * u0dot.template head<3>();
   data.twist_rate[0].template tail<3>() = u0dot.template tail<3>();
   for (int i = 1; i < model.num_bodies(); ++i) {

@@ -22,16 +22,6 @@ struct ValidationOptions {
 
 namespace detail {
 
-template <class Derived>
-bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      using std::isfinite;
-      if (!isfinite(m(i, j))) return false;
-    }
-  return true;
-}
-
 /// Tolerance for "equal up to round-off of typed-in numbers": sqrt(epsilon).
 template <class Scalar>
 Scalar input_tolerance() noexcept {
@@ -41,7 +31,7 @@ Scalar input_tolerance() noexcept {
 
 template <class Scalar>
 ErrorCode check_rotation(const Matrix3<Scalar>& R) noexcept {
-  if (!all_finite(R)) return ErrorCode::non_finite;
+  if (!R.allFinite()) return ErrorCode::non_finite;
   const Scalar tol = input_tolerance<Scalar>();
   if ((R.transpose() * R - Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff() > tol) return ErrorCode::not_a_rotation;
   if (R.determinant() < Scalar(0)) return ErrorCode::not_a_rotation;
@@ -54,12 +44,11 @@ ErrorCode check_rotation(const Matrix3<Scalar>& R) noexcept {
 /// bodies (frames, flanges) must have zero inertia and massive ones a physical inertia.
 template <class Scalar>
 Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptions options = {}) noexcept {
-  using detail::all_finite;
   using detail::input_tolerance;
   using std::isfinite;
   if (!isfinite(b.mass)) return {ErrorCode::non_finite, index, Field::mass};
   if (b.mass < Scalar(0)) return {ErrorCode::negative_mass, index, Field::mass};
-  if (!all_finite(b.inertia)) return {ErrorCode::non_finite, index, Field::inertia};
+  if (!b.inertia.allFinite()) return {ErrorCode::non_finite, index, Field::inertia};
   const Scalar scale = b.inertia.cwiseAbs().maxCoeff();
   const Scalar tol = input_tolerance<Scalar>();
   if ((b.inertia - b.inertia.transpose()).cwiseAbs().maxCoeff() > tol * scale)
@@ -114,19 +103,19 @@ Error validate(const Model<Scalar, N, NB>& m, ValidationOptions options = {}) no
       auto& used = coordinate_used[static_cast<std::size_t>(b.coordinate)];
       if (used) return {ErrorCode::bad_coordinate_index, i, Field::joint};
       used = 1;
-      if (!detail::all_finite(b.axis)) return {ErrorCode::non_finite, i, Field::axis};
+      if (!b.axis.allFinite()) return {ErrorCode::non_finite, i, Field::axis};
       const Scalar norm = b.axis.norm();
       if (norm < detail::input_tolerance<Scalar>()) return {ErrorCode::zero_axis, i, Field::axis};
       if (std::abs(norm - Scalar(1)) > detail::input_tolerance<Scalar>()) return {ErrorCode::axis_not_unit, i, Field::axis};
     } else if (b.coordinate != -1) {
       return {ErrorCode::fixed_joint_with_coordinate, i, Field::joint};
-    } else if (!detail::all_finite(b.axis)) {  // a fixed joint's axis is only reported (SPART's e)
+    } else if (!b.axis.allFinite()) {  // a fixed joint's axis is only reported (SPART's e)
       return {ErrorCode::non_finite, i, Field::axis};
     }
     if (ErrorCode c = detail::check_rotation(b.R_joint); c != ErrorCode::none) return {c, i, Field::joint_transform};
-    if (!detail::all_finite(b.p_joint)) return {ErrorCode::non_finite, i, Field::joint_transform};
+    if (!b.p_joint.allFinite()) return {ErrorCode::non_finite, i, Field::joint_transform};
     if (ErrorCode c = detail::check_rotation(b.R_com); c != ErrorCode::none) return {c, i, Field::body_transform};
-    if (!detail::all_finite(b.p_com)) return {ErrorCode::non_finite, i, Field::body_transform};
+    if (!b.p_com.allFinite()) return {ErrorCode::non_finite, i, Field::body_transform};
     if (Error e = validate_mass_properties(b, i, options)) return e;
     const JointLimits<Scalar>& l = b.limits;
     if (isnan(l.lower) || isnan(l.upper) || isnan(l.velocity) || isnan(l.effort) || l.lower > l.upper ||
