@@ -24,6 +24,28 @@ Matrix3<Scalar> axis_angle_rotation(const Vector3<Scalar>& axis, Scalar angle) n
   return Eigen::AngleAxis<Scalar>(angle, axis).toRotationMatrix();
 }
 
+/// A twist [omega; v_a] given at point a, re-expressed at point b (SPART's B_ba t, Eq. 10):
+/// the angular velocity stays, the linear one gains omega x (b - a). `b_minus_a` = b - a.
+template <class Derived, class DerivedD>
+Vector6<typename Derived::Scalar> shift_twist(const Eigen::MatrixBase<Derived>& t,
+                                              const Eigen::MatrixBase<DerivedD>& b_minus_a) noexcept {
+  Vector6<typename Derived::Scalar> out;
+  out.template head<3>() = t.template head<3>();
+  out.template tail<3>() = t.template tail<3>() + t.template head<3>().cross(b_minus_a);
+  return out;
+}
+
+/// A wrench [torque; force] applied at point a, re-expressed about point b (SPART's
+/// B_ab^T w): the force stays, the torque gains (a - b) x force. `a_minus_b` = a - b.
+template <class Derived, class DerivedD>
+Vector6<typename Derived::Scalar> shift_wrench(const Eigen::MatrixBase<Derived>& w,
+                                               const Eigen::MatrixBase<DerivedD>& a_minus_b) noexcept {
+  Vector6<typename Derived::Scalar> out;
+  out.template head<3>() = w.template head<3>() + a_minus_b.cross(w.template tail<3>());
+  out.template tail<3>() = w.template tail<3>();
+  return out;
+}
+
 }  // namespace spart
 
 namespace spart {

@@ -14,7 +14,7 @@ using Data = KinematicsData<double, Dynamic, Dynamic>;
 
 struct Motion {
   const ModelXd& model;
-  RandomState s;
+  State s;
 
   /// Configuration and velocity after time h along the motion (u0 angular part in the body frame).
   void at(double h, Data& d) const {

@@ -27,7 +27,7 @@ TEST(BranchFromNonBaseLink, TwistsFollowTheRealParent) {
   // Bodies 5-7 form an arm mounted on link 2; body 8 hangs on link 3.
   const ModelXd model = random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng, JointMix::revolute);
   ASSERT_TRUE(validate(model).ok());
-  const RandomState s = random_state(rng, model.num_coordinates());
+  const State s = random_state(rng, model.num_coordinates());
   KinematicsData<double, Dynamic, Dynamic> d(model);
   forward_kinematics(model, s.R0, s.r0, s.qm, d);
   velocities(model, d, s.u0, s.um);
@@ -52,7 +52,7 @@ TEST(BranchFromNonBaseLink, FixedAndRuntimeSizedModelsAgreeBitForBit) {
   const ModelXd model = random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng, JointMix::mixed);
   const auto fixed = resize_model<8, 8>(model);
   ASSERT_TRUE(fixed.ok());
-  const RandomState s = random_state(rng, 8);
+  const State s = random_state(rng, 8);
   KinematicsData<double, Dynamic, Dynamic> dd(model);
   KinematicsData<double, 8, 8> df;
   forward_kinematics(model, s.R0, s.r0, s.qm, dd);

@@ -2,6 +2,7 @@
 // prismatic and fixed joints) with physical mass properties, and random states.
 #pragma once
 
+#include "evaluate.hpp"
 #include "spart/spart.hpp"
 
 #include <Eigen/Geometry>
@@ -71,16 +72,10 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
   return m;
 }
 
-struct RandomState {
-  Eigen::Matrix3d R0;
-  Eigen::Vector3d r0;
-  Eigen::VectorXd qm, um, umdot;
-  Vector6<double> u0, u0dot;
-};
-
-inline RandomState random_state(std::mt19937& rng, int nq) {
+/// Uniform [-1, 1] state, accelerations and loads for a model with nq coordinates and nl links.
+inline State random_state(std::mt19937& rng, int nq, int nl = 0) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  RandomState s;
+  State s;
   s.R0 = random_rotation(rng);
   s.r0 = random_vector(rng, 1.0);
   s.qm = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
@@ -88,6 +83,10 @@ inline RandomState random_state(std::mt19937& rng, int nq) {
   s.umdot = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
   s.u0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
   s.u0dot = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  s.wF0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  s.wFm = Eigen::MatrixXd::NullaryExpr(6, nl, [&] { return u(rng); });
+  s.tau0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  s.taum = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
   return s;
 }
 

@@ -58,6 +58,10 @@ State state_from_inputs(const nlohmann::json& in) {
   s.umdot = matrix(in["umdot"]);
   s.u0 = matrix(in["u0"]);
   s.u0dot = matrix(in["u0dot"]);
+  s.wF0 = matrix(in["wF0"]);
+  s.wFm = matrix(in["wFm"]);
+  s.tau0 = matrix(in["tau0"]);
+  s.taum = matrix(in["taum"]);
   return s;
 }
 

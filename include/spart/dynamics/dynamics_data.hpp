@@ -1,0 +1,79 @@
+// spart/dynamics/dynamics_data.hpp - the workspace of the dynamics algorithms: per-body
+// composite and articulated quantities, and the dense H and its factor for the Cholesky
+// route. Built once (allocates only for a Dynamic model); the algorithms never resize it.
+#pragma once
+
+#include "spart/config.hpp"
+#include "spart/dynamics/rigid_inertia.hpp"
+#include "spart/model/model.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace spart {
+
+/// (6 + N) x (6 + N) matrix type of H and C for a model with N coordinates.
+template <class Scalar, int N>
+using JointSpaceMatrix = Eigen::Matrix<Scalar, add_size(N, 6), add_size(N, 6)>;
+/// (6 + N) vector type of [u0; um] and [tau0; taum].
+template <class Scalar, int N>
+using JointSpaceVector = Eigen::Matrix<Scalar, add_size(N, 6), 1>;
+
+template <class Scalar, int N, int NB = N>
+struct DynamicsData {
+  static constexpr int NBodies = add_size(NB, 1);
+  /// Composite inertia of the subtree of each body, about that body's CoM [M0_tilde, Mm_tilde].
+  Array<RigidInertia<Scalar>, NBodies> composite{};
+  /// Twist-propagation vector p_i of each body's joint [pm] (zero for fixed joints and the base).
+  Array<Vector6<Scalar>, NBodies> motion{};
+  /// Its time derivative, Omega_i p_i (the axis turns with the link).
+  Array<Vector6<Scalar>, NBodies> motion_rate{};
+  /// Inverse dynamics: wrench the body's joint transmits (about its CoM). Forward dynamics:
+  /// articulated bias wrench.
+  Array<Vector6<Scalar>, NBodies> wrench{};
+  /// Forward dynamics: articulated-body inertia about each CoM (6x6 symmetric).
+  Array<Matrix6<Scalar>, NBodies> articulated{};
+  /// Forward dynamics: articulated inertia times p_i, and the pivot p_i^T (that).
+  Array<Vector6<Scalar>, NBodies> articulated_motion{};
+  Array<Scalar, NBodies> pivot{};
+  /// Forward dynamics: velocity-product part of each twist rate (B_dot t_parent + Omega p qdot).
+  Array<Vector6<Scalar>, NBodies> bias_acceleration{};
+  /// Convective inertia: over each subtree, sum m_j (v_j - v_i), sum m_j (v_j - v_i)(r_j - r_i)^T
+  /// and sum [omega_j x] I_j (i: the subtree's root body).
+  Array<Vector3<Scalar>, NBodies> relative_momentum{};
+  Array<Matrix3<Scalar>, NBodies> velocity_moment{};
+  Array<Matrix3<Scalar>, NBodies> spin_inertia{};
+  /// Cholesky route of forward dynamics: H, its factor and the right-hand side.
+  JointSpaceMatrix<Scalar, N> generalized_inertia;
+  Eigen::LLT<JointSpaceMatrix<Scalar, N>> cholesky;
+  JointSpaceVector<Scalar, N> rhs;
+
+  DynamicsData() = default;
+  /// Sized for the model (allocates only when the model is Dynamic).
+  explicit DynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies(), model.num_coordinates()); }
+
+  void resize(int num_bodies, int num_coordinates) {
+    detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(wrench, num_bodies);
+    detail::resize_if_dynamic<Matrix6<Scalar>, NBodies>(articulated, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(articulated_motion, num_bodies);
+    detail::resize_if_dynamic<Scalar, NBodies>(pivot, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(bias_acceleration, num_bodies);
+    detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(relative_momentum, num_bodies);
+    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(velocity_moment, num_bodies);
+    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(spin_inertia, num_bodies);
+    for (int i = 0; i < num_bodies; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      composite[k] = RigidInertia<Scalar>{};
+      motion[k].setZero(); motion_rate[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
+      articulated_motion[k].setZero(); pivot[k] = Scalar(0); bias_acceleration[k].setZero();
+      relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
+    }
+    generalized_inertia.setZero(6 + num_coordinates, 6 + num_coordinates);
+    if constexpr (N == Dynamic) cholesky = Eigen::LLT<JointSpaceMatrix<Scalar, N>>(6 + num_coordinates);
+    rhs.setZero(6 + num_coordinates);
+  }
+};
+
+}  // namespace spart

@@ -1,0 +1,155 @@
+// spart/dynamics/forward_dynamics.hpp - forward dynamics in O(n) by the articulated-body
+// recursion of the decoupled natural orthogonal complement (DeNOC; SPART: FD), and the
+// dense route through H and a Cholesky solve for comparison.
+#pragma once
+
+#include "spart/dynamics/generalized_inertia.hpp"
+#include "spart/dynamics/inverse_dynamics.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace spart {
+
+/// Accelerations u0dot = [base-frame angular; inertial CoM linear] and umdot produced by the
+/// base generalized force tau0 = [torque, base frame; force, inertial], the joint forces taum
+/// and the external wrenches wF0, wFm (as for inverse_dynamics), i.e. the solution of
+/// H udot = tau + N^T wF - C u, without forming or factorizing H. Three passes over the tree:
+///  1. outward: the velocity-product part of each twist rate, beta_i = Bdot_ip t_p + Omega_i p_i qdot_i
+///     (Eq. 23 without the accelerations), and each body's own M_i, Mdot_i t_i - wF_i;
+///  2. inward: articulated inertias M^_i = M_i + sum_c B_ci^T (M^_c - psi_c psi_c^T / d_c) B_ci with
+///     psi_c = M^_c p_c, d_c = p_c^T psi_c, and their bias wrenches (fixed joints pass M^_c whole);
+///  3. base: (P0^T M^_0 P0) u0dot = tau0 - P0^T eta_0 (6x6 Cholesky); outward: for each body
+///     qddot_i = (tau_i - p_i^T eta_i - psi_i^T (B_ip tdot_p + beta_i)) / d_i, tdot_i = ... + p_i qddot_i.
+/// B and Bdot are applied as shifts (cross products); O(n). Writes the twist rates into
+/// kin.twist_rate and the articulated quantities into dyn. Needs forward_kinematics,
+/// link_inertias and velocities (same um). Returns false when a pivot d_i or the base block is
+/// not positive (a joint that moves no inertia) or the result is not finite; the outputs are
+/// then unreliable (NaN or infinite where the singularity reaches).
+template <class Scalar, int N, int NB, class DM, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
+bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
+                      const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
+                      const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                      const Eigen::MatrixBase<D0d>& u0dot_out, const Eigen::MatrixBase<DMd>& umdot_out) noexcept {
+  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);  // Eigen's idiom for writable arguments
+  auto& umdot = const_cast<Eigen::MatrixBase<DMd>&>(umdot_out);
+  if constexpr (DMd::RowsAtCompileTime == Dynamic) umdot.derived().resize(model.num_coordinates());
+  const int nb = model.num_bodies();
+  bool ok = true;
+  // 1. outward: own inertia and bias of every body, velocity-product accelerations
+  for (int i = 0; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const Vector3<Scalar> w = kin.twist[k].template head<3>();
+    Matrix6<Scalar>& X = dyn.articulated[k];
+    X.setZero();
+    X.template topLeftCorner<3, 3>() = kin.inertia[k];
+    X.template bottomRightCorner<3, 3>().diagonal().setConstant(b.mass);
+    Vector6<Scalar>& eta = dyn.wrench[k];
+    eta.template head<3>() = w.cross(kin.inertia[k] * w);
+    eta.template tail<3>().setZero();
+    if (i == 0) {
+      eta -= wF0;
+      continue;
+    }
+    eta -= wFm.col(i - 1);
+    const auto p = static_cast<std::size_t>(b.parent);
+    dyn.motion[k] = joint_twist_vector(model, kin, i);
+    Vector6<Scalar>& beta = dyn.bias_acceleration[k];
+    beta.template head<3>().setZero();
+    beta.template tail<3>() =
+        kin.twist[p].template head<3>().cross(kin.twist[k].template tail<3>() - kin.twist[p].template tail<3>());
+    if (b.coordinate >= 0) {
+      const Scalar qd = um(b.coordinate);
+      beta.template head<3>() += w.cross(dyn.motion[k].template head<3>()) * qd;
+      beta.template tail<3>() += w.cross(dyn.motion[k].template tail<3>()) * qd;
+    }
+  }
+  // 2. inward: articulated inertias and bias wrenches; umdot holds tau_i - p_i^T eta_i until pass 3
+  for (int i = nb - 1; i > 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    const Matrix6<Scalar>& X = dyn.articulated[k];
+    Vector6<Scalar> z = dyn.wrench[k];
+    z.noalias() += X * dyn.bias_acceleration[k];
+    if (b.coordinate >= 0) {
+      const int c = b.coordinate;
+      Vector6<Scalar>& psi = dyn.articulated_motion[k];
+      psi.noalias() = X * dyn.motion[k];
+      const Scalar d = dyn.motion[k].dot(psi);
+      dyn.pivot[k] = d;
+      ok = ok && d > Scalar(0);
+      const Scalar u = taum(c) - dyn.motion[k].dot(dyn.wrench[k]);
+      umdot(c) = u;
+      z += psi * ((u - psi.dot(dyn.bias_acceleration[k])) / d);
+      Matrix6<Scalar> Xa = X;
+      Xa.noalias() -= (psi / d) * psi.transpose();
+      add_shifted_inertia(Xa, Vector3<Scalar>(kin.r[p] - kin.r[k]), dyn.articulated[p]);
+    } else {
+      add_shifted_inertia(X, Vector3<Scalar>(kin.r[p] - kin.r[k]), dyn.articulated[p]);
+    }
+    dyn.wrench[p] += shift_wrench(z, kin.r[k] - kin.r[p]);
+  }
+  // 3. base, then outward
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  const Matrix6<Scalar>& X0 = dyn.articulated[0];
+  Matrix6<Scalar> A0;
+  A0.template topLeftCorner<3, 3>().noalias() = R0.transpose() * X0.template topLeftCorner<3, 3>() * R0;
+  A0.template topRightCorner<3, 3>().noalias() = R0.transpose() * X0.template topRightCorner<3, 3>();
+  A0.template bottomLeftCorner<3, 3>() = A0.template topRightCorner<3, 3>().transpose();
+  A0.template bottomRightCorner<3, 3>() = X0.template bottomRightCorner<3, 3>();
+  Vector6<Scalar> rhs = tau0;
+  rhs.template head<3>().noalias() -= R0.transpose() * dyn.wrench[0].template head<3>();
+  rhs.template tail<3>() -= dyn.wrench[0].template tail<3>();
+  const Eigen::LLT<Matrix6<Scalar>> llt(A0);
+  ok = ok && llt.info() == Eigen::Success;
+  const Vector6<Scalar> x = llt.solve(rhs);
+  u0dot = x;
+  kin.twist_rate[0].template head<3>().noalias() = R0 * x.template head<3>();
+  kin.twist_rate[0].template tail<3>() = x.template tail<3>();
+  for (int i = 1; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    Vector6<Scalar> a = shift_twist(kin.twist_rate[p], kin.r[k] - kin.r[p]) + dyn.bias_acceleration[k];
+    if (b.coordinate >= 0) {
+      const int c = b.coordinate;
+      const Scalar qdd = (umdot(c) - dyn.articulated_motion[k].dot(a)) / dyn.pivot[k];
+      umdot(c) = qdd;
+      a += dyn.motion[k] * qdd;
+    }
+    kin.twist_rate[k] = a;
+  }
+  return ok && x.allFinite() && umdot.allFinite();
+}
+
+/// The same accelerations through the dense equation of motion: H by generalized_inertia,
+/// C u - N^T wF by inverse_dynamics at zero acceleration, then a Cholesky solve of
+/// H udot = tau - (C u - N^T wF) in dyn (O(n^3)). For comparison and tests; prefer
+/// forward_dynamics. Writes the twist rates into kin.twist_rate. Returns false when H is not
+/// positive definite or the result is not finite.
+template <class Scalar, int N, int NB, class DM, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
+bool forward_dynamics_cholesky(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                               DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
+                               const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
+                               const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                               const Eigen::MatrixBase<D0d>& u0dot_out, const Eigen::MatrixBase<DMd>& umdot_out) noexcept {
+  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);
+  auto& umdot = const_cast<Eigen::MatrixBase<DMd>&>(umdot_out);
+  const int nq = model.num_coordinates();
+  if constexpr (DMd::RowsAtCompileTime == Dynamic) umdot.derived().resize(nq);
+  generalized_inertia(model, kin, dyn, dyn.generalized_inertia);
+  inverse_dynamics(model, kin, dyn, um, Vector6<Scalar>::Zero(), VectorN<Scalar, N>::Zero(nq), wF0, wFm,
+                   dyn.rhs.template head<6>(), dyn.rhs.tail(nq));
+  dyn.rhs.template head<6>() = tau0 - dyn.rhs.template head<6>();
+  dyn.rhs.tail(nq) = taum - dyn.rhs.tail(nq);
+  dyn.cholesky.compute(dyn.generalized_inertia);
+  dyn.cholesky.solveInPlace(dyn.rhs);
+  u0dot = dyn.rhs.template head<6>();
+  umdot = dyn.rhs.tail(nq);
+  accelerations(model, kin, um, u0dot, umdot);
+  return dyn.cholesky.info() == Eigen::Success && dyn.rhs.allFinite();
+}
+
+}  // namespace spart

@@ -1,0 +1,107 @@
+// spart/dynamics/inverse_dynamics.hpp - recursive Newton-Euler inverse dynamics for a flying
+// base (base actuated) and a floating base (base free) (SPART: ID, Floating_ID; paper Eq. 31, 37).
+#pragma once
+
+#include "spart/dynamics/composite_inertia.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace spart {
+
+namespace detail {
+
+/// Inward pass of the Newton-Euler equations (Eq. 31): each body's wrench
+/// M_i tdot_i + Mdot_i t_i - wF_i, summed over its subtree about its CoM into dyn.wrench;
+/// then tau_j = p_j^T (that sum) for every joint and tau0 = P0^T (the sum at the base).
+/// Needs the twists and twist rates in kin.
+template <class Scalar, int N, int NB, class DF0, class DFm, class DT0, class DTm>
+void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                         DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DF0>& wF0,
+                         const Eigen::MatrixBase<DFm>& wFm, Eigen::MatrixBase<DT0>& tau0,
+                         Eigen::MatrixBase<DTm>& taum) noexcept {
+  const int nb = model.num_bodies();
+  for (int i = 0; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Vector3<Scalar> w = kin.twist[k].template head<3>();
+    Vector6<Scalar>& f = dyn.wrench[k];
+    // [I wdot + w x I w; m a] - wF
+    f.template head<3>().noalias() = kin.inertia[k] * kin.twist_rate[k].template head<3>();
+    f.template head<3>() += w.cross(kin.inertia[k] * w);
+    f.template tail<3>() = model.bodies[k].mass * kin.twist_rate[k].template tail<3>();
+    if (i == 0) f -= wF0;
+    else f -= wFm.col(i - 1);
+  }
+  for (int i = nb - 1; i > 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies[k];
+    const auto p = static_cast<std::size_t>(b.parent);
+    if (b.coordinate >= 0) taum(b.coordinate) = joint_twist_vector(model, kin, i).dot(dyn.wrench[k]);
+    dyn.wrench[p] += shift_wrench(dyn.wrench[k], kin.r[k] - kin.r[p]);
+  }
+  tau0.template head<3>().noalias() = kin.R[0].transpose() * dyn.wrench[0].template head<3>();
+  tau0.template tail<3>() = dyn.wrench[0].template tail<3>();
+}
+
+}  // namespace detail
+
+/// Flying base: the base generalized force tau0 = [torque, base frame; force, inertial] and the
+/// joint forces taum that produce the accelerations u0dot = [base-frame angular; inertial CoM
+/// linear], umdot under the external wrenches wF0 (6, on the base) and wFm (6 x n_links, one
+/// column per link, fixed-joint links included), each [torque; force] at the CoM, inertial:
+/// [tau0; taum] = H udot + C u - N^T wF. One outward pass (accelerations, Eq. 22-23) and one
+/// inward pass, O(n). Writes the twist rates into kin.twist_rate and each joint's transmitted
+/// wrench into dyn.wrench. Needs forward_kinematics, link_inertias and velocities (same um).
+/// Non-finite input propagates to the outputs.
+template <class Scalar, int N, int NB, class DM, class D0d, class DMd, class DF0, class DFm, class DT0, class DTm>
+void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
+                      const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
+                      const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                      const Eigen::MatrixBase<DT0>& tau0_out, const Eigen::MatrixBase<DTm>& taum_out) noexcept {
+  auto& tau0 = const_cast<Eigen::MatrixBase<DT0>&>(tau0_out);  // Eigen's idiom for writable arguments
+  auto& taum = const_cast<Eigen::MatrixBase<DTm>&>(taum_out);
+  if constexpr (DTm::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
+  accelerations(model, kin, um, u0dot, umdot);
+  detail::newton_euler_inward(model, kin, dyn, wF0, wFm, tau0, taum);
+}
+
+/// Floating base (tau0 = 0, SPART's Floating_ID): the base acceleration u0dot and the joint
+/// forces taum that give the joint accelerations umdot under the wrenches wF0, wFm.
+/// Inverse dynamics is affine in u0dot, so one pass with u0dot = 0 gives the base force b0;
+/// then H0 u0dot = -b0 (H0 = P0^T M~_0 P0, 6x6 Cholesky) and taum += H0m^T u0dot, where
+/// H0m^T u0dot is p_j^T M~_j (the base acceleration carried rigidly to body j). O(n).
+/// Writes the resulting twist rates into kin.twist_rate and composite inertias into dyn.
+/// Returns false (outputs then unreliable) when H0 is not positive definite or the result is
+/// not finite. Needs forward_kinematics, link_inertias and velocities (same um).
+template <class Scalar, int N, int NB, class DM, class DMd, class DF0, class DFm, class D0d, class DTm>
+bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                               DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
+                               const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
+                               const Eigen::MatrixBase<DFm>& wFm, const Eigen::MatrixBase<D0d>& u0dot_out,
+                               const Eigen::MatrixBase<DTm>& taum_out) noexcept {
+  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);
+  auto& taum = const_cast<Eigen::MatrixBase<DTm>&>(taum_out);
+  if constexpr (DTm::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
+  Vector6<Scalar> b0;
+  accelerations(model, kin, um, Vector6<Scalar>::Zero(), umdot);
+  detail::newton_euler_inward(model, kin, dyn, wF0, wFm, b0, taum);
+  composite_inertias(model, kin, dyn);
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  const Eigen::LLT<Matrix6<Scalar>> llt(base_inertia(R0, dyn.composite[0]));
+  const Vector6<Scalar> x = llt.solve(-b0);
+  u0dot = x;
+  // the base acceleration P0 u0dot, carried rigidly to each body
+  Vector6<Scalar> t0dot;
+  t0dot.template head<3>().noalias() = R0 * x.template head<3>();
+  t0dot.template tail<3>() = x.template tail<3>();
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Vector6<Scalar> a = shift_twist(t0dot, kin.r[k] - kin.r[0]);
+    kin.twist_rate[k] += a;
+    const int c = model.bodies[k].coordinate;
+    if (i > 0 && c >= 0) taum(c) += dyn.motion[k].dot(dyn.composite[k].apply(a));
+  }
+  return llt.info() == Eigen::Success && x.allFinite();
+}
+
+}  // namespace spart
