@@ -18,6 +18,7 @@ add_executable(spart_tests
   kinematics/tree_test.cpp
   kinematics/float_test.cpp
   dynamics/reference_test.cpp
+  dynamics/independent_test.cpp
   io/robot_json_test.cpp)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)

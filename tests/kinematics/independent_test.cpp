@@ -2,61 +2,12 @@
 // branched mid-arm, prismatic and fixed joints) and on SPART's reference models:
 // twists = N u, twist rates = N udot + Ndot u, and Jacobians, Ndot, Jdot and twist rates
 // against central finite differences along the motion.
+#include "../support/motion.hpp"
 #include "../support/random_models.hpp"
 #include "../support/reference.hpp"
 
-#include <Eigen/Geometry>
-
 namespace spart::test {
 namespace {
-
-using Data = KinematicsData<double, Dynamic, Dynamic>;
-
-struct Motion {
-  const ModelXd& model;
-  State s;
-
-  /// Configuration and velocity after time h along the motion (u0 angular part in the body frame).
-  void at(double h, Data& d) const {
-    const Eigen::Vector3d w = s.u0.head<3>() * h;
-    Eigen::Matrix3d R0 = s.R0;
-    if (w.norm() > 0) R0 = s.R0 * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-    const Eigen::Vector3d r0 = s.r0 + h * s.u0.tail<3>();
-    const Eigen::VectorXd q = s.qm + h * s.um;
-    const Vector6<double> u0 = s.u0 + h * s.u0dot;
-    const Eigen::VectorXd um = s.um + h * s.umdot;
-    forward_kinematics(model, R0, r0, q, d);
-    velocities(model, d, u0, um);
-  }
-  /// Everything at h = 0, including twist rates.
-  Data now() const {
-    Data d(model);
-    at(0.0, d);
-    accelerations(model, d, s.um, s.u0dot, s.umdot);
-    return d;
-  }
-  Eigen::VectorXd qdot() const {
-    Eigen::VectorXd u(6 + s.um.size());
-    u << s.u0, s.um;
-    return u;
-  }
-  Eigen::VectorXd qddot() const {
-    Eigen::VectorXd u(6 + s.um.size());
-    u << s.u0dot, s.umdot;
-    return u;
-  }
-};
-
-Eigen::VectorXd stacked(const Array<Vector6<double>, Dynamic>& v) {
-  Eigen::VectorXd out(6 * static_cast<Eigen::Index>(v.size()));
-  for (std::size_t i = 0; i < v.size(); ++i) out.segment<6>(6 * static_cast<Eigen::Index>(i)) = v[i];
-  return out;
-}
-
-Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
 
 // Central differences with h = 1e-5 on quantities of order 1-10: truncation h^2/6 |f'''|
 // and round-off eps |f| / h (~2e-11 |f|). Measured worst case on these models and seeds:

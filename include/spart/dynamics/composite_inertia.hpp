@@ -33,7 +33,8 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
 template <class Scalar>
 Matrix6<Scalar> base_inertia(const Matrix3<Scalar>& R0, const RigidInertia<Scalar>& M) noexcept {
   Matrix6<Scalar> H0;
-  H0.template topLeftCorner<3, 3>().noalias() = R0.transpose() * M.rotational * R0;
+  const Matrix3<Scalar> A = R0.transpose() * M.rotational * R0;
+  H0.template topLeftCorner<3, 3>() = (A + A.transpose()) / Scalar(2);  // symmetric to the last bit
   H0.template topRightCorner<3, 3>().noalias() = R0.transpose() * skew(M.first_moment);
   H0.template bottomLeftCorner<3, 3>() = H0.template topRightCorner<3, 3>().transpose();
   H0.template bottomRightCorner<3, 3>() = Matrix3<Scalar>::Identity() * M.mass;

@@ -1,0 +1,259 @@
+// Dynamics by independent routes, on random trees (serial, branched at the base, branched
+// mid-arm, prismatic and fixed joints) and on SPART's reference models, each route its own test:
+// H = N^T M N, C = N^T (M Ndot + Mdot N), Hdot = C + C^T, C u = ID(0), columns of H from ID,
+// FD = H^-1 (tau - C u + N^T w), FD(ID) = id for a flying and a floating base, momentum and
+// energy from H.
+#include "../support/motion.hpp"
+#include "../support/random_models.hpp"
+#include "../support/reference.hpp"
+
+namespace spart::test {
+namespace {
+
+using DynData = DynamicsData<double, Dynamic, Dynamic>;
+
+struct Case {
+  std::string label;
+  ModelXd model;
+  State state;
+};
+
+/// Random trees (every topology, two trials, a prismatic joint every third) and SPART's models.
+const std::vector<Case>& cases() {
+  static const std::vector<Case> all = [] {
+    std::vector<Case> v;
+    std::mt19937 rng(31);
+    for (const auto& t : topologies())
+      for (int trial = 0; trial < 2; ++trial) {
+        ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed);
+        State s = random_state(rng, m.num_coordinates(), m.num_links());
+        v.push_back({std::string(t.name) + " trial " + std::to_string(trial), std::move(m), std::move(s)});
+      }
+    for (const auto& name : reference_names()) {
+      ModelXd m = load_reference(name).robot.model;
+      State s = random_state(rng, m.num_coordinates(), m.num_links());
+      v.push_back({name, std::move(m), std::move(s)});
+    }
+    return v;
+  }();
+  return all;
+}
+
+Eigen::VectorXd stack2(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  Eigen::VectorXd out(a.size() + b.size());
+  out << a, b;
+  return out;
+}
+/// [wF0; wFm(:)], the wrench stack N^T multiplies.
+Eigen::VectorXd wrench_stack(const State& s) {
+  return stack2(s.wF0, Eigen::Map<const Eigen::VectorXd>(s.wFm.data(), s.wFm.size()));
+}
+
+Eigen::MatrixXd recursive_H(const ModelXd& model, const Data& kin) {
+  DynData dyn(model);
+  Eigen::MatrixXd H;
+  generalized_inertia(model, kin, dyn, H);
+  return H;
+}
+Eigen::MatrixXd recursive_C(const ModelXd& model, const Data& kin) {
+  DynData dyn(model);
+  Eigen::MatrixXd C;
+  convective_inertia(model, kin, dyn, C);
+  return C;
+}
+/// [tau0; taum] of flying-base inverse dynamics (on a copy of the kinematics).
+Eigen::VectorXd inverse(const ModelXd& model, Data kin, const Eigen::VectorXd& um, const Eigen::VectorXd& udot,
+                        const Vector6<double>& wF0, const Eigen::MatrixXd& wFm) {
+  DynData dyn(model);
+  Vector6<double> tau0 = Vector6<double>::Zero();
+  Eigen::VectorXd taum;
+  inverse_dynamics(model, kin, dyn, um, udot.head<6>(), udot.tail(udot.size() - 6), wF0, wFm, tau0, taum);
+  return stack2(tau0, taum);
+}
+/// [u0dot; umdot] of the O(n) forward dynamics; the twist rates it leaves in `kin`.
+Eigen::VectorXd forward(const ModelXd& model, Data& kin, const Eigen::VectorXd& um, const Eigen::VectorXd& tau,
+                        const Vector6<double>& wF0, const Eigen::MatrixXd& wFm) {
+  DynData dyn(model);
+  Vector6<double> u0dot = Vector6<double>::Zero();
+  Eigen::VectorXd umdot;
+  EXPECT_TRUE(forward_dynamics(model, kin, dyn, um, tau.head<6>(), tau.tail(tau.size() - 6), wF0, wFm, u0dot, umdot));
+  return stack2(u0dot, umdot);
+}
+
+// Exact identities evaluated by two different routes: round-off only. Entries of H and C
+// reach ~1e3 on these models (150 kg base, ~1 m lever arms); measured worst case 4e-15 of the
+// largest entry. 1e-12 leaves margin for other compilers and still fails on any wrong term.
+constexpr double kExactRel = 1e-12;
+// Solves: forward dynamics inverts H (cond(H) up to ~1e5 here, kuka_iiwa), so round-off grows
+// to cond * eps ~ 1e-11; measured worst 3e-13. 1e-9 as the tolerance for SPART's numbers.
+constexpr double kSolveRel = 1e-9;
+// Central difference h = 1e-5: truncation h^2/6 |H'''| and round-off eps |H| / h; measured
+// worst 2e-10 of max|Hdot|. A wrong C (e.g. without Mdot, or with the true Mdot instead of
+// SPART's half) is off by O(1) relative.
+constexpr double kH = 1e-5;
+constexpr double kFdRel = 1e-8;
+
+TEST(DynamicsRoutes, RecursiveInertiaEqualsNtMN) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    Eigen::MatrixXd Nm;
+    natural_orthogonal_complement(c.model, kin, Nm);
+    const Eigen::MatrixXd H = recursive_H(c.model, kin);
+    SPART_EXPECT_NEAR_REL(H, Nm.transpose() * block_inertia(c.model, kin) * Nm, kExactRel, c.label);
+    // and the blocks are the same numbers
+    DynData dyn(c.model);
+    Matrix6<double> H0 = Matrix6<double>::Zero();
+    Eigen::MatrixXd H0m, Hm;
+    generalized_inertia(c.model, kin, dyn, H0, H0m, Hm);
+    const int nq = c.model.num_coordinates();
+    EXPECT_TRUE((H0 == H.topLeftCorner<6, 6>())) << c.label;
+    EXPECT_TRUE(H0m == H.topRightCorner(6, nq)) << c.label;
+    EXPECT_TRUE(Hm == H.bottomRightCorner(nq, nq)) << c.label;
+    EXPECT_TRUE(H == H.transpose()) << c.label;
+  }
+}
+
+TEST(DynamicsRoutes, RecursiveConvectiveEqualsNtOfMNdotPlusMdotN) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    Eigen::MatrixXd Nm, Nd;
+    natural_orthogonal_complement(c.model, kin, Nm);
+    natural_orthogonal_complement_derivative(c.model, kin, Nd);
+    const Eigen::MatrixXd expected =
+        Nm.transpose() * (block_inertia(c.model, kin) * Nd + block_inertia_rate(c.model, kin) * Nm);
+    SPART_EXPECT_NEAR_REL(recursive_C(c.model, kin), expected, kExactRel, c.label);
+  }
+}
+
+TEST(DynamicsRoutes, InertiaRateEqualsCPlusCTranspose) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    Data plus(c.model), minus(c.model);
+    m.at(kH, plus);
+    m.at(-kH, minus);
+    const Eigen::MatrixXd Hdot = (recursive_H(c.model, plus) - recursive_H(c.model, minus)) / (2 * kH);
+    const Eigen::MatrixXd C = recursive_C(c.model, kin);
+    SPART_EXPECT_NEAR_REL(C + C.transpose(), Hdot, kFdRel, c.label);
+  }
+}
+
+TEST(DynamicsRoutes, ConvectiveTimesRatesEqualsInverseDynamicsAtRest) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6 + c.model.num_coordinates());
+    const Eigen::VectorXd bias = inverse(c.model, kin, c.state.um, zero, Vector6<double>::Zero(),
+                                         Eigen::MatrixXd::Zero(6, c.model.num_links()));
+    SPART_EXPECT_NEAR_REL(recursive_C(c.model, kin) * m.qdot(), bias, kExactRel, c.label);
+  }
+}
+
+TEST(DynamicsRoutes, InertiaColumnsFromInverseDynamics) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    const int n = 6 + c.model.num_coordinates();
+    const Vector6<double> w0 = Vector6<double>::Zero();
+    const Eigen::MatrixXd wm = Eigen::MatrixXd::Zero(6, c.model.num_links());
+    const Eigen::VectorXd bias = inverse(c.model, kin, c.state.um, Eigen::VectorXd::Zero(n), w0, wm);
+    Eigen::MatrixXd H(n, n);
+    for (int j = 0; j < n; ++j)
+      H.col(j) = inverse(c.model, kin, c.state.um, Eigen::VectorXd::Unit(n, j), w0, wm) - bias;
+    SPART_EXPECT_NEAR_REL(H, recursive_H(c.model, kin), kExactRel, c.label);
+  }
+}
+
+TEST(DynamicsRoutes, ForwardDynamicsSolvesTheEquationOfMotion) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    Data kin = m.now();
+    Eigen::MatrixXd Nm, Nd;
+    natural_orthogonal_complement(c.model, kin, Nm);
+    natural_orthogonal_complement_derivative(c.model, kin, Nd);
+    const Eigen::MatrixXd M = block_inertia(c.model, kin);
+    const Eigen::MatrixXd H = Nm.transpose() * M * Nm;
+    const Eigen::MatrixXd C = Nm.transpose() * (M * Nd + block_inertia_rate(c.model, kin) * Nm);
+    const Eigen::VectorXd tau = stack2(c.state.tau0, c.state.taum);
+    const Eigen::VectorXd expected =
+        H.ldlt().solve(tau - C * m.qdot() + Nm.transpose() * wrench_stack(c.state));
+    const Eigen::VectorXd udot = forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm);
+    SPART_EXPECT_NEAR_REL(udot, expected, kSolveRel, c.label);
+    // The twist rates it leaves are those of its accelerations.
+    SPART_EXPECT_NEAR_REL(stacked(kin.twist_rate), Nm * udot + Nd * m.qdot(), kExactRel, c.label + " twist rates");
+    // The Cholesky route agrees.
+    DynData dyn(c.model);
+    Vector6<double> u0dot = Vector6<double>::Zero();
+    Eigen::VectorXd umdot;
+    ASSERT_TRUE(forward_dynamics_cholesky(c.model, kin, dyn, c.state.um, c.state.tau0, c.state.taum, c.state.wF0,
+                                          c.state.wFm, u0dot, umdot));
+    SPART_EXPECT_NEAR_REL(stack2(u0dot, umdot), expected, kSolveRel, c.label + " Cholesky");
+  }
+}
+
+TEST(DynamicsRoutes, ForwardAfterInverseIsIdentityFlyingBase) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    Data kin = m.now();
+    const Eigen::VectorXd tau = inverse(c.model, kin, c.state.um, m.qddot(), c.state.wF0, c.state.wFm);
+    SPART_EXPECT_NEAR_REL(forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm), m.qddot(), kSolveRel,
+                          c.label + ": FD(ID(udot)) = udot");
+    const Eigen::VectorXd given = stack2(c.state.tau0, c.state.taum);
+    const Eigen::VectorXd udot = forward(c.model, kin, c.state.um, given, c.state.wF0, c.state.wFm);
+    SPART_EXPECT_NEAR_REL(inverse(c.model, kin, c.state.um, udot, c.state.wF0, c.state.wFm), given, kSolveRel,
+                          c.label + ": ID(FD(tau)) = tau");
+  }
+}
+
+TEST(DynamicsRoutes, FloatingBaseInverseDynamics) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    Data kin = m.now();
+    DynData dyn(c.model);
+    Vector6<double> u0dot = Vector6<double>::Zero();
+    Eigen::VectorXd taum;
+    ASSERT_TRUE(floating_inverse_dynamics(c.model, kin, dyn, c.state.um, c.state.umdot, c.state.wF0, c.state.wFm,
+                                          u0dot, taum));
+    // consistent with H and C: H [u0dot; umdot] + C u - N^T w = [0; taum]
+    Eigen::MatrixXd Nm;
+    natural_orthogonal_complement(c.model, kin, Nm);
+    const Eigen::VectorXd udot = stack2(u0dot, c.state.umdot);
+    const Eigen::VectorXd lhs = recursive_H(c.model, kin) * udot + recursive_C(c.model, kin) * m.qdot() -
+                                Nm.transpose() * wrench_stack(c.state);
+    SPART_EXPECT_NEAR_REL(lhs, stack2(Vector6<double>::Zero(), taum), kSolveRel, c.label + ": equation of motion");
+    // the twist rates it leaves are those of [u0dot; umdot]
+    Data check = kin;
+    accelerations(c.model, check, c.state.um, u0dot, c.state.umdot);
+    SPART_EXPECT_NEAR_REL(stacked(kin.twist_rate), stacked(check.twist_rate), kExactRel, c.label + " twist rates");
+    // forward dynamics with an unactuated base gives back u0dot and umdot
+    const Eigen::VectorXd tau = stack2(Vector6<double>::Zero(), taum);
+    SPART_EXPECT_NEAR_REL(forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm), udot, kSolveRel,
+                          c.label + ": FD(floating ID) = udot");
+  }
+}
+
+TEST(DynamicsRoutes, MomentumAndEnergyFromInertia) {
+  for (const Case& c : cases()) {
+    const Motion m{c.model, c.state};
+    const Data kin = m.now();
+    const Eigen::MatrixXd H = recursive_H(c.model, kin);
+    const Eigen::VectorXd u = m.qdot();
+    EXPECT_NEAR(kinetic_energy(c.model, kin), 0.5 * u.dot(H * u), kExactRel * 0.5 * u.dot(H * u)) << c.label;
+    // The base rows of H u: [angular momentum about r0, base frame; linear momentum].
+    const Vector6<double> base_rows = H.topRows<6>() * u;
+    const Eigen::Vector3d L = linear_momentum(c.model, kin);
+    SPART_EXPECT_NEAR_REL(L, base_rows.tail<3>(), kExactRel, c.label + " linear");
+    const Eigen::Vector3d h_r0 = kin.R[0] * base_rows.head<3>();
+    SPART_EXPECT_NEAR_REL(angular_momentum(c.model, kin, kin.r[0]), h_r0, kExactRel, c.label + " about r0");
+    SPART_EXPECT_NEAR_REL(angular_momentum(c.model, kin, Eigen::Vector3d::Zero()), h_r0 + kin.r[0].cross(L),
+                          kExactRel, c.label + " about the origin");
+    const Eigen::Vector3d com = center_of_mass(c.model, kin);
+    SPART_EXPECT_NEAR_REL(angular_momentum(c.model, kin, com), h_r0 - (com - kin.r[0]).cross(L), kExactRel,
+                          c.label + " about the CoM");
+  }
+}
+
+}  // namespace
+}  // namespace spart::test
