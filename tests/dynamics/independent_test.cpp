@@ -81,15 +81,15 @@ Eigen::VectorXd forward(const ModelXd& model, Data& kin, const Eigen::VectorXd& 
 }
 
 // Exact identities evaluated by two different routes: round-off only. Entries of H and C
-// reach ~1e3 on these models (150 kg base, ~1 m lever arms); measured worst case 4e-15 of the
-// largest entry. 1e-12 leaves margin for other compilers and still fails on any wrong term.
+// reach ~1e3 on these models (150 kg base, ~1 m lever arms); measured worst case 2e-15 of the
+// largest entry. 1e-12 leaves a factor 500 for other compilers and still fails on any wrong term.
 constexpr double kExactRel = 1e-12;
-// Solves: forward dynamics inverts H (cond(H) up to ~1e5 here, kuka_iiwa), so round-off grows
-// to cond * eps ~ 1e-11; measured worst 3e-13. 1e-9 as the tolerance for SPART's numbers.
-constexpr double kSolveRel = 1e-9;
-// Central difference h = 1e-5: truncation h^2/6 |H'''| and round-off eps |H| / h; measured
-// worst 2e-10 of max|Hdot|. A wrong C (e.g. without Mdot, or with the true Mdot instead of
-// SPART's half) is off by O(1) relative.
+// Through a solve (forward dynamics inverts H; cond(H) up to ~1e5 here, kuka_iiwa), round-off
+// grows towards cond * eps; measured worst 2e-13 (FD(ID(udot)) on kuka_iiwa). 1e-11 leaves 50x.
+constexpr double kSolveRel = 1e-11;
+// Central difference h = 1e-5: truncation (h^2 / 6) |d3H/dt3| and round-off eps |H| / h;
+// measured worst 1.1e-10 of max|Hdot|. A wrong C (without Mdot, or with the full rate of the
+// rotated inertia instead of SPART's half) is off by O(1) relative.
 constexpr double kH = 1e-5;
 constexpr double kFdRel = 1e-8;
 
