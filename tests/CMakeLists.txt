@@ -19,6 +19,8 @@ add_executable(spart_tests
   kinematics/float_test.cpp
   dynamics/reference_test.cpp
   dynamics/independent_test.cpp
+  dynamics/float_test.cpp
+  dynamics/conservation_test.cpp
   io/robot_json_test.cpp)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,4 @@
-// Every kinematics call runs without touching the heap. Two nets: a counting global
+// Every kinematics and dynamics call runs without touching the heap. Two nets: a counting global
 // operator new (std::vector, any new) and Eigen's EIGEN_RUNTIME_NO_MALLOC check, whose
 // assertion is routed to a counter so that it works in Release builds too.
 // This file is its own executable: the replaced operator new and eigen_assert apply to it alone.
@@ -110,6 +110,49 @@ int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umd
   return guard.heap_uses();
 }
 
+/// Every dynamics call, on workspaces and outputs built (and sized) before the guard.
+template <class Model, class Vq>
+int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot) {
+  using Scalar = typename Model::Scalar;
+  constexpr int N = Model::N, NB = Model::NB;
+  spart::KinematicsData<Scalar, N, NB> kin(model);
+  spart::DynamicsData<Scalar, N, NB> dyn(model);
+  const int nq = model.num_coordinates(), nl = model.num_links();
+  spart::Matrix6<Scalar> H0, C0;
+  Eigen::Matrix<Scalar, 6, N> H0m(6, nq), C0m(6, nq);
+  Eigen::Matrix<Scalar, N, 6> Cm0(nq, 6);
+  Eigen::Matrix<Scalar, N, N> Hm(nq, nq), Cm(nq, nq);
+  spart::JointSpaceMatrix<Scalar, N> H(6 + nq, 6 + nq), C(6 + nq, 6 + nq);
+  spart::Vector6<Scalar> tau0, u0dot;
+  spart::VectorN<Scalar, N> taum(nq), umdot_out(nq);
+  Eigen::Matrix<Scalar, 6, NB> wFm = Eigen::Matrix<Scalar, 6, NB>::Constant(6, nl, Scalar(0.1));
+  const spart::Vector6<Scalar> wF0 = spart::Vector6<Scalar>::Constant(Scalar(-0.2));
+  const spart::Matrix3<Scalar> R0 = spart::dcm_from_angles321(spart::Vector3<Scalar>(Scalar(0.1), Scalar(-0.2), Scalar(0.3)));
+  const spart::Vector3<Scalar> r0(Scalar(0.1), Scalar(0.2), Scalar(0.3));
+  spart::Vector6<Scalar> u0;
+  u0 << Scalar(0.1), Scalar(0.2), Scalar(0.3), Scalar(0.4), Scalar(0.5), Scalar(0.6);
+
+  NoAllocation guard;
+  spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
+  spart::composite_inertias(model, kin, dyn);
+  spart::generalized_inertia(model, kin, dyn, H0, H0m, Hm);
+  spart::generalized_inertia(model, kin, dyn, H);
+  spart::convective_inertia(model, kin, dyn, C0, C0m, Cm0, Cm);
+  spart::convective_inertia(model, kin, dyn, C);
+  spart::inverse_dynamics(model, kin, dyn, um, -u0, umdot, wF0, wFm, tau0, taum);
+  bool ok = spart::floating_inverse_dynamics(model, kin, dyn, um, umdot, wF0, wFm, u0dot, taum);
+  ok = spart::forward_dynamics(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+  ok = spart::forward_dynamics_cholesky(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+  volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
+                         spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
+                         dyn.composite[0].matrix().sum() + H.sum() + C.sum();
+  (void)sink;
+  guard.stop();
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(umdot_out.allFinite());
+  return guard.heap_uses();
+}
+
 TEST(NoAllocation, GuardSeesHeapUse) {  // the net itself can fail
   NoAllocation guard;
   auto* v = new std::vector<double>(100);
@@ -127,6 +170,8 @@ TEST(NoAllocation, FixedSizeNpsArmDoubleAndFloat) {
   const auto arm_f = spart::nps_arm<float>();
   const Eigen::Vector4f qf(0.1f, 0.2f, 0.3f, 0.4f);
   EXPECT_EQ(run_kinematics(arm_f.model, qf, qf, qf), 0);
+  EXPECT_EQ(run_dynamics(arm.model, q, q, q), 0);
+  EXPECT_EQ(run_dynamics(arm_f.model, qf, qf, qf), 0);
 }
 
 TEST(NoAllocation, FixedSizeTreeWithFixedJoints) {
@@ -136,6 +181,7 @@ TEST(NoAllocation, FixedSizeTreeWithFixedJoints) {
   ASSERT_TRUE(fixed.ok());
   const Eigen::Matrix<double, 5, 1> q = Eigen::Matrix<double, 5, 1>::Constant(0.3);
   EXPECT_EQ(run_kinematics(fixed.value, q, q, q), 0);
+  EXPECT_EQ(run_dynamics(fixed.value, q, q, q), 0);
 }
 
 TEST(NoAllocation, RuntimeSizedModelAllocatesOnlyWhenBuilt) {
@@ -143,6 +189,16 @@ TEST(NoAllocation, RuntimeSizedModelAllocatesOnlyWhenBuilt) {
   const spart::ModelXd model = spart::test::random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng);
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.3);
   EXPECT_EQ(run_kinematics(model, q, q, q), 0);
+  EXPECT_EQ(run_dynamics(model, q, q, q), 0);
+}
+
+TEST(NoAllocation, RuntimeSizedLongChainDynamics) {  // H of 46 x 46: Eigen's blocked Cholesky
+  std::mt19937 rng(8);
+  std::vector<int> parents(40);
+  for (int i = 0; i < 40; ++i) parents[static_cast<std::size_t>(i)] = i;
+  const spart::ModelXd model = spart::test::random_tree(parents, rng);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.05);
+  EXPECT_EQ(run_dynamics(model, q, q, q), 0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Built with -fno-exceptions -fno-rtti: the whole core compiles and runs without them.
-// Checks the NPS arm against closed forms and exits non-zero on any mismatch.
+// Checks the NPS arm against closed forms and the dynamics against themselves (forward
+// after inverse) and exits non-zero on any mismatch.
 #include <spart/spart.hpp>
 
 #include <cmath>
@@ -25,6 +26,22 @@ int main() {
                             Eigen::Vector4f(0.3f, -0.4f, 0.2f, 0.1f), df);
   const Eigen::Vector3f tip_f = spart::point_on_body(df, 4, arm_f.end_effector.p);
   if (std::abs(static_cast<double>(tip_f.x()) - x) > 1e-5) return 3;
+  // Dynamics: forward dynamics of the inverse dynamics' forces gives the accelerations back.
+  spart::DynamicsData<double, 4> dyn(arm.model);
+  const Eigen::Vector4d um(0.1, -0.2, 0.3, 0.05), umdot(0.4, 0.1, -0.3, 0.2);
+  spart::Vector6<double> u0, u0dot, tau0, u0dot_fd;
+  u0 << 0.01, 0.02, 0.03, 0.1, -0.1, 0.05;
+  u0dot << 0.1, 0.0, -0.1, 0.02, 0.01, 0.0;
+  Eigen::Vector4d taum = Eigen::Vector4d::Zero(), umdot_fd = Eigen::Vector4d::Zero();
+  const Eigen::Matrix<double, 6, 4> no_wrench = Eigen::Matrix<double, 6, 4>::Zero();
+  spart::velocities(arm.model, d, u0, um);
+  spart::link_inertias(arm.model, d);
+  spart::inverse_dynamics(arm.model, d, dyn, um, u0dot, umdot, spart::Vector6<double>::Zero(), no_wrench, tau0, taum);
+  if (!spart::forward_dynamics(arm.model, d, dyn, um, tau0, taum, spart::Vector6<double>::Zero(), no_wrench, u0dot_fd,
+                               umdot_fd))
+    return 4;
+  std::printf("forward(inverse): |du0dot| %.2e |dumdot| %.2e\n", (u0dot_fd - u0dot).norm(), (umdot_fd - umdot).norm());
+  if ((u0dot_fd - u0dot).norm() > 1e-12 || (umdot_fd - umdot).norm() > 1e-12) return 5;
   std::puts("no-exceptions build OK");
   return 0;
 }

@@ -35,6 +35,8 @@ struct DynamicsData {
   /// Forward dynamics: articulated inertia times p_i, and the pivot p_i^T (that).
   Array<Vector6<Scalar>, NBodies> articulated_motion{};
   Array<Scalar, NBodies> pivot{};
+  /// Forward dynamics: tau_i - p_i^T eta_i, the joint force left after the subtree's bias.
+  Array<Scalar, NBodies> articulated_force{};
   /// Forward dynamics: velocity-product part of each twist rate (B_dot t_parent + Omega p qdot).
   Array<Vector6<Scalar>, NBodies> bias_acceleration{};
   /// Convective inertia: over each subtree, sum m_j (v_j - v_i), sum m_j (v_j - v_i)(r_j - r_i)^T
@@ -59,6 +61,7 @@ struct DynamicsData {
     detail::resize_if_dynamic<Matrix6<Scalar>, NBodies>(articulated, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(articulated_motion, num_bodies);
     detail::resize_if_dynamic<Scalar, NBodies>(pivot, num_bodies);
+    detail::resize_if_dynamic<Scalar, NBodies>(articulated_force, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(bias_acceleration, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(relative_momentum, num_bodies);
     detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(velocity_moment, num_bodies);
@@ -67,7 +70,7 @@ struct DynamicsData {
       const auto k = static_cast<std::size_t>(i);
       composite[k] = RigidInertia<Scalar>{};
       motion[k].setZero(); motion_rate[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
-      articulated_motion[k].setZero(); pivot[k] = Scalar(0); bias_acceleration[k].setZero();
+      articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
       relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
     }
     generalized_inertia.setZero(6 + num_coordinates, 6 + num_coordinates);

@@ -65,7 +65,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
       beta.template tail<3>() += w.cross(dyn.motion[k].template tail<3>()) * qd;
     }
   }
-  // 2. inward: articulated inertias and bias wrenches; umdot holds tau_i - p_i^T eta_i until pass 3
+  // 2. inward: articulated inertias and bias wrenches
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const Body<Scalar>& b = model.bodies[k];
@@ -81,7 +81,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
       dyn.pivot[k] = d;
       ok = ok && d > Scalar(0);
       const Scalar u = taum(c) - dyn.motion[k].dot(dyn.wrench[k]);
-      umdot(c) = u;
+      dyn.articulated_force[k] = u;
       z += psi * ((u - psi.dot(dyn.bias_acceleration[k])) / d);
       Matrix6<Scalar> Xa = X;
       Xa.noalias() -= (psi / d) * psi.transpose();
@@ -115,13 +115,14 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
     Vector6<Scalar> a = shift_twist(kin.twist_rate[p], kin.r[k] - kin.r[p]) + dyn.bias_acceleration[k];
     if (b.coordinate >= 0) {
       const int c = b.coordinate;
-      const Scalar qdd = (umdot(c) - dyn.articulated_motion[k].dot(a)) / dyn.pivot[k];
+      const Scalar qdd = (dyn.articulated_force[k] - dyn.articulated_motion[k].dot(a)) / dyn.pivot[k];
       umdot(c) = qdd;
+      ok = ok && Eigen::numext::isfinite(qdd);
       a += dyn.motion[k] * qdd;
     }
     kin.twist_rate[k] = a;
   }
-  return ok && x.allFinite() && umdot.allFinite();
+  return ok && x.allFinite();
 }
 
 /// The same accelerations through the dense equation of motion: H by generalized_inertia,
