@@ -19,10 +19,11 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
     const auto k = static_cast<std::size_t>(i);
     dyn.relative_momentum[k].setZero();
     dyn.velocity_moment[k].setZero();
-    dyn.spin_inertia[k].noalias() = skew(kin.twist[k].template head<3>()) * kin.inertia[k];
+    const Vector3<Scalar> w = kin.twist[k].template head<3>();
+    for (int c = 0; c < 3; ++c) dyn.spin_inertia[k].col(c) = w.cross(kin.inertia[k].col(c));  // [w x] I
     // Omega_i p_i
-    dyn.motion_rate[k].template head<3>() = kin.twist[k].template head<3>().cross(dyn.motion[k].template head<3>());
-    dyn.motion_rate[k].template tail<3>() = kin.twist[k].template head<3>().cross(dyn.motion[k].template tail<3>());
+    dyn.motion_rate[k].template head<3>() = w.cross(dyn.motion[k].template head<3>());
+    dyn.motion_rate[k].template tail<3>() = w.cross(dyn.motion[k].template tail<3>());
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
