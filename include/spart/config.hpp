@@ -32,6 +32,12 @@ template <class Scalar, int N> using VectorN = Eigen::Matrix<Scalar, N, 1>;
 template <class Scalar, int N> using Matrix6N = Eigen::Matrix<Scalar, 6, N>;
 
 namespace detail {
+/// The matrix or block type behind an output argument. Outputs are taken by forwarding
+/// reference (a matrix, or a temporary block of one): a const reference, Eigen's usual idiom,
+/// makes GCC warn (-Wmaybe-uninitialized) when a caller passes an uninitialized output.
+template <class T>
+using Plain = std::remove_cv_t<std::remove_reference_t<T>>;
+
 template <class T, int Size>
 void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));

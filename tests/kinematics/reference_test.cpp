@@ -42,10 +42,9 @@ void check_file(const ReferenceFile& f, const Model& model, const std::string& l
 
 template <int N, int NB>
 void check_fixed(const std::string& name) {
-  const ReferenceFile f = load_reference(name);
-  auto fixed = resize_model<N, NB>(f.robot.model);
-  ASSERT_TRUE(fixed.ok());
-  check_file(f, fixed.value, "fixed-size");
+  check_fixed_size<N, NB>(name, [](const ReferenceFile& f, const auto& model, const std::string& label) {
+    check_file(f, model, label);
+  });
 }
 
 class SpartReference : public ::testing::TestWithParam<std::string> {};

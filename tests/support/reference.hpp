@@ -28,6 +28,15 @@ struct ReferenceFile {
 const std::vector<std::string>& reference_names();
 ReferenceFile load_reference(const std::string& name);
 
+/// Runs check(file, model, "fixed-size") with the file's model as a Model<double, N, NB>.
+template <int N, int NB, class Check>
+void check_fixed_size(const std::string& name, Check check) {
+  const ReferenceFile f = load_reference(name);
+  auto fixed = resize_model<N, NB>(f.robot.model);
+  ASSERT_TRUE(fixed.ok()) << name;
+  check(f, fixed.value, "fixed-size");
+}
+
 /// A MATLAB matrix stored as a list of rows (or a scalar).
 Eigen::MatrixXd matrix(const nlohmann::json& v);
 /// A MATLAB a x b x n array stored as a list of n matrices.

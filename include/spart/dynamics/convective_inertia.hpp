@@ -77,17 +77,13 @@ Vector6<Scalar> convective_wrench(const RigidInertia<Scalar>& M, const Matrix3<S
 /// Fills the composite fields of dyn. Needs forward_kinematics, link_inertias and velocities.
 template <class Scalar, int N, int NB, class D0, class D0m, class Dm0, class Dm>
 void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                        DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<D0>& C0_out,
-                        const Eigen::MatrixBase<D0m>& C0m_out, const Eigen::MatrixBase<Dm0>& Cm0_out,
-                        const Eigen::MatrixBase<Dm>& Cm_out) noexcept {
-  auto& C0 = const_cast<Eigen::MatrixBase<D0>&>(C0_out);  // Eigen's idiom for writable arguments
-  auto& C0m = const_cast<Eigen::MatrixBase<D0m>&>(C0m_out);
-  auto& Cm0 = const_cast<Eigen::MatrixBase<Dm0>&>(Cm0_out);
-  auto& Cm = const_cast<Eigen::MatrixBase<Dm>&>(Cm_out);
+                        DynamicsData<Scalar, N, NB>& dyn, D0&& C0,
+                        D0m&& C0m, Dm0&& Cm0,
+                        Dm&& Cm) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (D0m::ColsAtCompileTime == Dynamic) C0m.derived().resize(6, nq);
-  if constexpr (Dm0::RowsAtCompileTime == Dynamic) Cm0.derived().resize(nq, 6);
-  if constexpr (Dm::RowsAtCompileTime == Dynamic || Dm::ColsAtCompileTime == Dynamic) Cm.derived().resize(nq, nq);
+  if constexpr (detail::Plain<D0m>::ColsAtCompileTime == Dynamic) C0m.derived().resize(6, nq);
+  if constexpr (detail::Plain<Dm0>::RowsAtCompileTime == Dynamic) Cm0.derived().resize(nq, 6);
+  if constexpr (detail::Plain<Dm>::RowsAtCompileTime == Dynamic || detail::Plain<Dm>::ColsAtCompileTime == Dynamic) Cm.derived().resize(nq, nq);
   composite_inertias(model, kin, dyn);
   detail::velocity_composites(model, kin, dyn);
   const Matrix3<Scalar>& R0 = kin.R[0];
@@ -153,10 +149,9 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
 /// The full (6 + n) x (6 + n) C (a Dynamic output is resized if needed).
 template <class Scalar, int N, int NB, class Derived>
 void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                        DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<Derived>& C_out) noexcept {
-  auto& C = const_cast<Eigen::MatrixBase<Derived>&>(C_out);
+                        DynamicsData<Scalar, N, NB>& dyn, Derived&& C) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (Derived::RowsAtCompileTime == Dynamic || Derived::ColsAtCompileTime == Dynamic)
+  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
     C.derived().resize(6 + nq, 6 + nq);
   convective_inertia(model, kin, dyn, C.template topLeftCorner<6, 6>(), C.topRightCorner(6, nq),
                      C.bottomLeftCorner(nq, 6), C.bottomRightCorner(nq, nq));

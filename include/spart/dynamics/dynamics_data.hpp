@@ -73,8 +73,11 @@ struct DynamicsData {
       articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
       relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
     }
-    generalized_inertia.setZero(6 + num_coordinates, 6 + num_coordinates);
-    if constexpr (N == Dynamic) cholesky = Eigen::LLT<JointSpaceMatrix<Scalar, N>>(6 + num_coordinates);
+    // factor an identity once: sizes the factor's storage (allocating only when Dynamic) and
+    // leaves every member of the LLT initialized
+    generalized_inertia.setIdentity(6 + num_coordinates, 6 + num_coordinates);
+    cholesky.compute(generalized_inertia);
+    generalized_inertia.setZero();
     rhs.setZero(6 + num_coordinates);
   }
 };

@@ -30,10 +30,8 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
                       DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
                       const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
                       const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                      const Eigen::MatrixBase<D0d>& u0dot_out, const Eigen::MatrixBase<DMd>& umdot_out) noexcept {
-  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);  // Eigen's idiom for writable arguments
-  auto& umdot = const_cast<Eigen::MatrixBase<DMd>&>(umdot_out);
-  if constexpr (DMd::RowsAtCompileTime == Dynamic) umdot.derived().resize(model.num_coordinates());
+                      D0d&& u0dot, DMd&& umdot) noexcept {
+  if constexpr (detail::Plain<DMd>::RowsAtCompileTime == Dynamic) umdot.derived().resize(model.num_coordinates());
   const int nb = model.num_bodies();
   bool ok = true;
   // 1. outward: own inertia and bias of every body, velocity-product accelerations
@@ -135,11 +133,9 @@ bool forward_dynamics_cholesky(const Model<Scalar, N, NB>& model, KinematicsData
                                DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
                                const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
                                const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                               const Eigen::MatrixBase<D0d>& u0dot_out, const Eigen::MatrixBase<DMd>& umdot_out) noexcept {
-  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);
-  auto& umdot = const_cast<Eigen::MatrixBase<DMd>&>(umdot_out);
+                               D0d&& u0dot, DMd&& umdot) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (DMd::RowsAtCompileTime == Dynamic) umdot.derived().resize(nq);
+  if constexpr (detail::Plain<DMd>::RowsAtCompileTime == Dynamic) umdot.derived().resize(nq);
   generalized_inertia(model, kin, dyn, dyn.generalized_inertia);
   inverse_dynamics(model, kin, dyn, um, Vector6<Scalar>::Zero(), VectorN<Scalar, N>::Zero(nq), wF0, wFm,
                    dyn.rhs.template head<6>(), dyn.rhs.tail(nq));

@@ -14,14 +14,11 @@ namespace spart {
 /// link_inertias. H0 is 6x6, H0m 6 x n, Hm n x n (Dynamic outputs are resized if needed).
 template <class Scalar, int N, int NB, class D0, class D0m, class Dm>
 void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                         DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<D0>& H0_out,
-                         const Eigen::MatrixBase<D0m>& H0m_out, const Eigen::MatrixBase<Dm>& Hm_out) noexcept {
-  auto& H0 = const_cast<Eigen::MatrixBase<D0>&>(H0_out);  // Eigen's idiom for writable arguments
-  auto& H0m = const_cast<Eigen::MatrixBase<D0m>&>(H0m_out);
-  auto& Hm = const_cast<Eigen::MatrixBase<Dm>&>(Hm_out);
+                         DynamicsData<Scalar, N, NB>& dyn, D0&& H0,
+                         D0m&& H0m, Dm&& Hm) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (D0m::ColsAtCompileTime == Dynamic) H0m.derived().resize(6, nq);
-  if constexpr (Dm::RowsAtCompileTime == Dynamic || Dm::ColsAtCompileTime == Dynamic) Hm.derived().resize(nq, nq);
+  if constexpr (detail::Plain<D0m>::ColsAtCompileTime == Dynamic) H0m.derived().resize(6, nq);
+  if constexpr (detail::Plain<Dm>::RowsAtCompileTime == Dynamic || detail::Plain<Dm>::ColsAtCompileTime == Dynamic) Hm.derived().resize(nq, nq);
   composite_inertias(model, kin, dyn);
   Hm.setZero();  // joints on different branches do not couple
   const Matrix3<Scalar>& R0 = kin.R[0];
@@ -52,10 +49,9 @@ void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData
 /// The full symmetric (6 + n) x (6 + n) H (a Dynamic output is resized if needed).
 template <class Scalar, int N, int NB, class Derived>
 void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                         DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<Derived>& H_out) noexcept {
-  auto& H = const_cast<Eigen::MatrixBase<Derived>&>(H_out);
+                         DynamicsData<Scalar, N, NB>& dyn, Derived&& H) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (Derived::RowsAtCompileTime == Dynamic || Derived::ColsAtCompileTime == Dynamic)
+  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
     H.derived().resize(6 + nq, 6 + nq);
   generalized_inertia(model, kin, dyn, H.template topLeftCorner<6, 6>(), H.topRightCorner(6, nq),
                       H.bottomRightCorner(nq, nq));

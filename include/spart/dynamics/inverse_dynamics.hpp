@@ -57,10 +57,8 @@ void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
                       DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
                       const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                       const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                      const Eigen::MatrixBase<DT0>& tau0_out, const Eigen::MatrixBase<DTm>& taum_out) noexcept {
-  auto& tau0 = const_cast<Eigen::MatrixBase<DT0>&>(tau0_out);  // Eigen's idiom for writable arguments
-  auto& taum = const_cast<Eigen::MatrixBase<DTm>&>(taum_out);
-  if constexpr (DTm::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
+                      DT0&& tau0, DTm&& taum) noexcept {
+  if constexpr (detail::Plain<DTm>::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
   accelerations(model, kin, um, u0dot, umdot);
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, tau0, taum);
 }
@@ -77,11 +75,9 @@ template <class Scalar, int N, int NB, class DM, class DMd, class DF0, class DFm
 bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
                                const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
-                               const Eigen::MatrixBase<DFm>& wFm, const Eigen::MatrixBase<D0d>& u0dot_out,
-                               const Eigen::MatrixBase<DTm>& taum_out) noexcept {
-  auto& u0dot = const_cast<Eigen::MatrixBase<D0d>&>(u0dot_out);
-  auto& taum = const_cast<Eigen::MatrixBase<DTm>&>(taum_out);
-  if constexpr (DTm::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
+                               const Eigen::MatrixBase<DFm>& wFm, D0d&& u0dot,
+                               DTm&& taum) noexcept {
+  if constexpr (detail::Plain<DTm>::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
   Vector6<Scalar> b0;
   accelerations(model, kin, um, Vector6<Scalar>::Zero(), umdot);
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, b0, taum);

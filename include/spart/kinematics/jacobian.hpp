@@ -14,11 +14,9 @@ namespace spart {
 /// Needs forward_kinematics. J0 is 6x6, Jm 6 x n (a Dynamic Jm is resized if needed).
 template <class Scalar, int N, int NB, class Derived0, class DerivedM>
 void jacobian(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data, int body,
-              const Vector3<Scalar>& point, const Eigen::MatrixBase<Derived0>& J0_out,
-              const Eigen::MatrixBase<DerivedM>& Jm_out) noexcept {
-  auto& J0 = const_cast<Eigen::MatrixBase<Derived0>&>(J0_out);  // Eigen's idiom for writable arguments
-  auto& Jm = const_cast<Eigen::MatrixBase<DerivedM>&>(Jm_out);
-  if constexpr (DerivedM::ColsAtCompileTime == Dynamic) Jm.derived().resize(6, model.num_coordinates());
+              const Vector3<Scalar>& point, Derived0&& J0,
+              DerivedM&& Jm) noexcept {
+  if constexpr (detail::Plain<DerivedM>::ColsAtCompileTime == Dynamic) Jm.derived().resize(6, model.num_coordinates());
   // J0 = [1 0; skew(r0 - p) 1] P0
   J0.setZero();
   J0.template topLeftCorner<3, 3>() = data.R[0];
@@ -41,11 +39,9 @@ void jacobian(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N,
 /// Needs forward_kinematics and velocities.
 template <class Scalar, int N, int NB, class Derived0, class DerivedM>
 void jacobian_derivative(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data, int body,
-                         const Vector3<Scalar>& point, const Eigen::MatrixBase<Derived0>& J0_out,
-                         const Eigen::MatrixBase<DerivedM>& Jm_out) noexcept {
-  auto& J0d = const_cast<Eigen::MatrixBase<Derived0>&>(J0_out);
-  auto& Jmd = const_cast<Eigen::MatrixBase<DerivedM>&>(Jm_out);
-  if constexpr (DerivedM::ColsAtCompileTime == Dynamic) Jmd.derived().resize(6, model.num_coordinates());
+                         const Vector3<Scalar>& point, Derived0&& J0d,
+                         DerivedM&& Jmd) noexcept {
+  if constexpr (detail::Plain<DerivedM>::ColsAtCompileTime == Dynamic) Jmd.derived().resize(6, model.num_coordinates());
   const auto ib = static_cast<std::size_t>(body);
   const Vector3<Scalar> w_b = data.twist[ib].template head<3>();
   const Vector3<Scalar> v_point = data.twist[ib].template tail<3>() + w_b.cross(point - data.r[ib]);

@@ -16,10 +16,9 @@ using NocMatrix = Eigen::Matrix<Scalar, twist_stack_size(NB, 6), add_size(N, 6)>
 /// Needs forward_kinematics. A Dynamic output is resized if needed.
 template <class Scalar, int N, int NB, class Derived>
 void natural_orthogonal_complement(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data,
-                                   const Eigen::MatrixBase<Derived>& out) noexcept {
-  auto& Nm = const_cast<Eigen::MatrixBase<Derived>&>(out);
+                                   Derived&& Nm) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (Derived::RowsAtCompileTime == Dynamic || Derived::ColsAtCompileTime == Dynamic)
+  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
     Nm.derived().resize(6 * model.num_bodies(), 6 + nq);
   Nm.setZero();
   Nm.template topLeftCorner<6, 6>() = base_twist_matrix(data);
@@ -32,10 +31,9 @@ void natural_orthogonal_complement(const Model<Scalar, N, NB>& model, const Kine
 template <class Scalar, int N, int NB, class Derived>
 void natural_orthogonal_complement_derivative(const Model<Scalar, N, NB>& model,
                                               const KinematicsData<Scalar, N, NB>& data,
-                                              const Eigen::MatrixBase<Derived>& out) noexcept {
-  auto& Nd = const_cast<Eigen::MatrixBase<Derived>&>(out);
+                                              Derived&& Nd) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (Derived::RowsAtCompileTime == Dynamic || Derived::ColsAtCompileTime == Dynamic)
+  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
     Nd.derived().resize(6 * model.num_bodies(), 6 + nq);
   Nd.setZero();
   Nd.template topLeftCorner<3, 3>().noalias() = skew(data.twist[0].template head<3>()) * data.R[0];  // Omega_0 P_0
