@@ -21,7 +21,7 @@ int main() {
   for (const auto& pose : poses) {
     const Eigen::Vector4d qm = Eigen::Vector4d(pose[0], pose[1], pose[2], pose[3]) * deg;
     const Eigen::Vector4d um(0.1, -0.05, 0.2, 0.0);  // rad/s
-    spart::forward_kinematics(model, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), qm, data);
+    spart::forward_kinematics(model, data, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), qm);
     spart::velocities(model, data, spart::Vector6<double>::Zero(), um);
     const Eigen::Vector3d ee = spart::point_on_body(data, 4, arm.end_effector.p);
     Eigen::Matrix<double, 6, 6> J0;

@@ -88,11 +88,11 @@ int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umd
   u0dot = -u0;
 
   NoAllocation guard;
-  spart::forward_kinematics(model, R0, r0, qm, data);
+  spart::forward_kinematics(model, data, R0, r0, qm);
   spart::link_inertias(model, data);
   volatile Scalar sink = spart::center_of_mass(model, data).sum();
   spart::velocities(model, data, u0, um);
-  spart::accelerations(model, data, um, u0dot, umdot);
+  spart::accelerations(model, data, u0dot, umdot);
   for (int i = 0; i <= n; ++i) {
     const spart::Vector3<Scalar> p = spart::point_on_body(data, i, spart::Vector3<Scalar>(Scalar(0.1), Scalar(0), Scalar(0)));
     spart::jacobian(model, data, i, p, J0, Jm);
@@ -117,6 +117,7 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   constexpr int N = Model::N, NB = Model::NB;
   spart::KinematicsData<Scalar, N, NB> kin(model);
   spart::DynamicsData<Scalar, N, NB> dyn(model);
+  spart::DenseDynamicsData<Scalar, N> dense(model);
   const int nq = model.num_coordinates(), nl = model.num_links();
   spart::Matrix6<Scalar> H0, C0;
   Eigen::Matrix<Scalar, 6, N> H0m(6, nq), C0m(6, nq);
@@ -139,10 +140,10 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   spart::generalized_inertia(model, kin, dyn, H);
   spart::convective_inertia(model, kin, dyn, C0, C0m, Cm0, Cm);
   spart::convective_inertia(model, kin, dyn, C);
-  spart::inverse_dynamics(model, kin, dyn, um, -u0, umdot, wF0, wFm, tau0, taum);
-  bool ok = spart::floating_inverse_dynamics(model, kin, dyn, um, umdot, wF0, wFm, u0dot, taum);
-  ok = spart::forward_dynamics(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
-  ok = spart::forward_dynamics_cholesky(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+  spart::inverse_dynamics(model, kin, dyn, -u0, umdot, wF0, wFm, tau0, taum);
+  bool ok = spart::floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, u0dot, taum);
+  ok = spart::forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+  ok = spart::forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

@@ -11,8 +11,7 @@ int main() {
   if (!spart::validate(arm.model).ok()) return 1;
   spart::KinematicsData<double, 4> d(arm.model);
   const double q1 = 0.3, q2 = -0.4, q3 = 0.2, q4 = 0.1;
-  spart::forward_kinematics(arm.model, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
-                            Eigen::Vector4d(q1, q2, q3, q4), d);
+  spart::forward_kinematics(arm.model, d, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(q1, q2, q3, q4));
   // Planar closed form of the tip: x = 0.375 + 0.5 (c1 + c12 + c123 + c1234).
   const double x = 0.375 + 0.5 * (std::cos(q1) + std::cos(q1 + q2) + std::cos(q1 + q2 + q3) + std::cos(q1 + q2 + q3 + q4));
   const double y = 0.5 * (std::sin(q1) + std::sin(q1 + q2) + std::sin(q1 + q2 + q3) + std::sin(q1 + q2 + q3 + q4));
@@ -22,8 +21,7 @@ int main() {
   // The float model, as on a Cortex-M4F.
   const auto arm_f = spart::nps_arm<float>();
   spart::KinematicsData<float, 4> df(arm_f.model);
-  spart::forward_kinematics(arm_f.model, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(),
-                            Eigen::Vector4f(0.3f, -0.4f, 0.2f, 0.1f), df);
+  spart::forward_kinematics(arm_f.model, df, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(), Eigen::Vector4f(0.3f, -0.4f, 0.2f, 0.1f));
   const Eigen::Vector3f tip_f = spart::point_on_body(df, 4, arm_f.end_effector.p);
   if (std::abs(static_cast<double>(tip_f.x()) - x) > 1e-5) return 3;
   // Dynamics: forward dynamics of the inverse dynamics' forces gives the accelerations back.
@@ -36,12 +34,30 @@ int main() {
   const Eigen::Matrix<double, 6, 4> no_wrench = Eigen::Matrix<double, 6, 4>::Zero();
   spart::velocities(arm.model, d, u0, um);
   spart::link_inertias(arm.model, d);
-  spart::inverse_dynamics(arm.model, d, dyn, um, u0dot, umdot, spart::Vector6<double>::Zero(), no_wrench, tau0, taum);
-  if (!spart::forward_dynamics(arm.model, d, dyn, um, tau0, taum, spart::Vector6<double>::Zero(), no_wrench, u0dot_fd,
+  spart::inverse_dynamics(arm.model, d, dyn, u0dot, umdot, spart::Vector6<double>::Zero(), no_wrench, tau0, taum);
+  if (!spart::forward_dynamics(arm.model, d, dyn, tau0, taum, spart::Vector6<double>::Zero(), no_wrench, u0dot_fd,
                                umdot_fd))
     return 4;
   std::printf("forward(inverse): |du0dot| %.2e |dumdot| %.2e\n", (u0dot_fd - u0dot).norm(), (umdot_fd - umdot).norm());
   if ((u0dot_fd - u0dot).norm() > 1e-12 || (umdot_fd - umdot).norm() > 1e-12) return 5;
+  // Every other dynamics call compiles and runs here too (templates only compile when used).
+  Eigen::Matrix<double, 10, 10> H, C;
+  spart::generalized_inertia(arm.model, d, dyn, H);
+  spart::convective_inertia(arm.model, d, dyn, C);
+  spart::DenseDynamicsData<double, 4> dense(arm.model);
+  Eigen::Vector4d umdot_chol, taum_fid;
+  spart::Vector6<double> u0dot_chol, u0dot_fid;
+  if (!spart::forward_dynamics_cholesky(arm.model, d, dyn, dense, tau0,
+                                        taum, spart::Vector6<double>::Zero(), no_wrench, u0dot_chol, umdot_chol))
+    return 6;
+  if ((umdot_chol - umdot).norm() > 1e-12) return 7;
+  if (!spart::floating_inverse_dynamics(arm.model, d, dyn, umdot, spart::Vector6<double>::Zero(), no_wrench,
+                                        u0dot_fid, taum_fid))
+    return 8;
+  const double energy = spart::kinetic_energy(arm.model, d);
+  if (!(energy > 0) || !spart::linear_momentum(arm.model, d).allFinite() ||
+      !spart::angular_momentum(arm.model, d, spart::center_of_mass(arm.model, d)).allFinite())
+    return 9;
   std::puts("no-exceptions build OK");
   return 0;
 }

@@ -9,8 +9,7 @@
 int main() {
   const auto arm = spart::nps_arm();
   spart::KinematicsData<double, 4> data(arm.model);
-  spart::forward_kinematics(arm.model, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
-                            Eigen::Vector4d::Zero(), data);
+  spart::forward_kinematics(arm.model, data, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d::Zero());
   // Stretched out along x: the last CoM is at 0.375 + 3 * 0.5 + 0.25 = 2.125 m.
   std::printf("last link CoM x = %.3f\n", data.r[4].x());
 #ifdef HAVE_SPART_IO

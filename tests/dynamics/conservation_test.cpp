@@ -49,7 +49,7 @@ struct Simulator {
     r.dq0.coeffs() = 0.5 * (x.q0 * w).coeffs();  // q' = q (0, omega_body) / 2
     r.dr0 = x.u0.tail<3>();
     r.dqm = x.um;
-    ok = forward_dynamics(model, kin, dyn, x.um, Vector6<double>::Zero(), Vq::Zero(), Vector6<double>::Zero(),
+    ok = forward_dynamics(model, kin, dyn, Vector6<double>::Zero(), Vq::Zero(), Vector6<double>::Zero(),
                           Matrix6N<double, kN>::Zero(), r.du0, r.dum) && ok;
     return r;
   }

@@ -62,21 +62,21 @@ Eigen::MatrixXd recursive_C(const ModelXd& model, const Data& kin) {
   return C;
 }
 /// [tau0; taum] of flying-base inverse dynamics (on a copy of the kinematics).
-Eigen::VectorXd inverse(const ModelXd& model, Data kin, const Eigen::VectorXd& um, const Eigen::VectorXd& udot,
+Eigen::VectorXd inverse(const ModelXd& model, Data kin, const Eigen::VectorXd& udot,
                         const Vector6<double>& wF0, const Eigen::MatrixXd& wFm) {
   DynData dyn(model);
   Vector6<double> tau0 = Vector6<double>::Zero();
   Eigen::VectorXd taum;
-  inverse_dynamics(model, kin, dyn, um, udot.head<6>(), udot.tail(udot.size() - 6), wF0, wFm, tau0, taum);
+  inverse_dynamics(model, kin, dyn, udot.head<6>(), udot.tail(udot.size() - 6), wF0, wFm, tau0, taum);
   return stack2(tau0, taum);
 }
 /// [u0dot; umdot] of the O(n) forward dynamics; the twist rates it leaves in `kin`.
-Eigen::VectorXd forward(const ModelXd& model, Data& kin, const Eigen::VectorXd& um, const Eigen::VectorXd& tau,
+Eigen::VectorXd forward(const ModelXd& model, Data& kin, const Eigen::VectorXd& tau,
                         const Vector6<double>& wF0, const Eigen::MatrixXd& wFm) {
   DynData dyn(model);
   Vector6<double> u0dot = Vector6<double>::Zero();
   Eigen::VectorXd umdot;
-  EXPECT_TRUE(forward_dynamics(model, kin, dyn, um, tau.head<6>(), tau.tail(tau.size() - 6), wF0, wFm, u0dot, umdot));
+  EXPECT_TRUE(forward_dynamics(model, kin, dyn, tau.head<6>(), tau.tail(tau.size() - 6), wF0, wFm, u0dot, umdot));
   return stack2(u0dot, umdot);
 }
 
@@ -84,7 +84,7 @@ Eigen::VectorXd forward(const ModelXd& model, Data& kin, const Eigen::VectorXd& 
 // reach ~1e3 on these models (150 kg base, ~1 m lever arms); measured worst case 2e-15 of the
 // largest entry. 1e-12 leaves a factor 500 for other compilers and still fails on any wrong term.
 constexpr double kExactRel = 1e-12;
-// Through a solve (forward dynamics inverts H; cond(H) up to ~1e5 here, kuka_iiwa), round-off
+// Through a solve (forward dynamics inverts H; cond(H) of order 1e4 on kuka_iiwa), round-off
 // grows towards cond * eps; measured worst 2e-13 (FD(ID(udot)) on kuka_iiwa). 1e-11 leaves 50x.
 constexpr double kSolveRel = 1e-11;
 // Central difference h = 1e-5: truncation (h^2 / 6) |d3H/dt3| and round-off eps |H| / h;
@@ -145,7 +145,7 @@ TEST(DynamicsRoutes, ConvectiveTimesRatesEqualsInverseDynamicsAtRest) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6 + c.model.num_coordinates());
-    const Eigen::VectorXd bias = inverse(c.model, kin, c.state.um, zero, Vector6<double>::Zero(),
+    const Eigen::VectorXd bias = inverse(c.model, kin, zero, Vector6<double>::Zero(),
                                          Eigen::MatrixXd::Zero(6, c.model.num_links()));
     SPART_EXPECT_NEAR_REL(recursive_C(c.model, kin) * m.qdot(), bias, kExactRel, c.label);
   }
@@ -158,10 +158,10 @@ TEST(DynamicsRoutes, InertiaColumnsFromInverseDynamics) {
     const int n = 6 + c.model.num_coordinates();
     const Vector6<double> w0 = Vector6<double>::Zero();
     const Eigen::MatrixXd wm = Eigen::MatrixXd::Zero(6, c.model.num_links());
-    const Eigen::VectorXd bias = inverse(c.model, kin, c.state.um, Eigen::VectorXd::Zero(n), w0, wm);
+    const Eigen::VectorXd bias = inverse(c.model, kin, Eigen::VectorXd::Zero(n), w0, wm);
     Eigen::MatrixXd H(n, n);
     for (int j = 0; j < n; ++j)
-      H.col(j) = inverse(c.model, kin, c.state.um, Eigen::VectorXd::Unit(n, j), w0, wm) - bias;
+      H.col(j) = inverse(c.model, kin, Eigen::VectorXd::Unit(n, j), w0, wm) - bias;
     SPART_EXPECT_NEAR_REL(H, recursive_H(c.model, kin), kExactRel, c.label);
   }
 }
@@ -179,15 +179,16 @@ TEST(DynamicsRoutes, ForwardDynamicsSolvesTheEquationOfMotion) {
     const Eigen::VectorXd tau = stack2(c.state.tau0, c.state.taum);
     const Eigen::VectorXd expected =
         H.ldlt().solve(tau - C * m.qdot() + Nm.transpose() * wrench_stack(c.state));
-    const Eigen::VectorXd udot = forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm);
+    const Eigen::VectorXd udot = forward(c.model, kin, tau, c.state.wF0, c.state.wFm);
     SPART_EXPECT_NEAR_REL(udot, expected, kSolveRel, c.label);
     // The twist rates it leaves are those of its accelerations.
     SPART_EXPECT_NEAR_REL(stacked(kin.twist_rate), Nm * udot + Nd * m.qdot(), kExactRel, c.label + " twist rates");
     // The Cholesky route agrees.
     DynData dyn(c.model);
+    DenseDynamicsData<double, Dynamic> dense(c.model);
     Vector6<double> u0dot = Vector6<double>::Zero();
     Eigen::VectorXd umdot;
-    ASSERT_TRUE(forward_dynamics_cholesky(c.model, kin, dyn, c.state.um, c.state.tau0, c.state.taum, c.state.wF0,
+    ASSERT_TRUE(forward_dynamics_cholesky(c.model, kin, dyn, dense, c.state.tau0, c.state.taum, c.state.wF0,
                                           c.state.wFm, u0dot, umdot));
     SPART_EXPECT_NEAR_REL(stack2(u0dot, umdot), expected, kSolveRel, c.label + " Cholesky");
   }
@@ -197,12 +198,12 @@ TEST(DynamicsRoutes, ForwardAfterInverseIsIdentityFlyingBase) {
   for (const Case& c : cases()) {
     const Motion m{c.model, c.state};
     Data kin = m.now();
-    const Eigen::VectorXd tau = inverse(c.model, kin, c.state.um, m.qddot(), c.state.wF0, c.state.wFm);
-    SPART_EXPECT_NEAR_REL(forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm), m.qddot(), kSolveRel,
+    const Eigen::VectorXd tau = inverse(c.model, kin, m.qddot(), c.state.wF0, c.state.wFm);
+    SPART_EXPECT_NEAR_REL(forward(c.model, kin, tau, c.state.wF0, c.state.wFm), m.qddot(), kSolveRel,
                           c.label + ": FD(ID(udot)) = udot");
     const Eigen::VectorXd given = stack2(c.state.tau0, c.state.taum);
-    const Eigen::VectorXd udot = forward(c.model, kin, c.state.um, given, c.state.wF0, c.state.wFm);
-    SPART_EXPECT_NEAR_REL(inverse(c.model, kin, c.state.um, udot, c.state.wF0, c.state.wFm), given, kSolveRel,
+    const Eigen::VectorXd udot = forward(c.model, kin, given, c.state.wF0, c.state.wFm);
+    SPART_EXPECT_NEAR_REL(inverse(c.model, kin, udot, c.state.wF0, c.state.wFm), given, kSolveRel,
                           c.label + ": ID(FD(tau)) = tau");
   }
 }
@@ -214,7 +215,7 @@ TEST(DynamicsRoutes, FloatingBaseInverseDynamics) {
     DynData dyn(c.model);
     Vector6<double> u0dot = Vector6<double>::Zero();
     Eigen::VectorXd taum;
-    ASSERT_TRUE(floating_inverse_dynamics(c.model, kin, dyn, c.state.um, c.state.umdot, c.state.wF0, c.state.wFm,
+    ASSERT_TRUE(floating_inverse_dynamics(c.model, kin, dyn, c.state.umdot, c.state.wF0, c.state.wFm,
                                           u0dot, taum));
     // consistent with H and C: H [u0dot; umdot] + C u - N^T w = [0; taum]
     Eigen::MatrixXd Nm;
@@ -225,11 +226,11 @@ TEST(DynamicsRoutes, FloatingBaseInverseDynamics) {
     SPART_EXPECT_NEAR_REL(lhs, stack2(Vector6<double>::Zero(), taum), kSolveRel, c.label + ": equation of motion");
     // the twist rates it leaves are those of [u0dot; umdot]
     Data check = kin;
-    accelerations(c.model, check, c.state.um, u0dot, c.state.umdot);
+    accelerations(c.model, check, u0dot, c.state.umdot);
     SPART_EXPECT_NEAR_REL(stacked(kin.twist_rate), stacked(check.twist_rate), kExactRel, c.label + " twist rates");
     // forward dynamics with an unactuated base gives back u0dot and umdot
     const Eigen::VectorXd tau = stack2(Vector6<double>::Zero(), taum);
-    SPART_EXPECT_NEAR_REL(forward(c.model, kin, c.state.um, tau, c.state.wF0, c.state.wFm), udot, kSolveRel,
+    SPART_EXPECT_NEAR_REL(forward(c.model, kin, tau, c.state.wF0, c.state.wFm), udot, kSolveRel,
                           c.label + ": FD(floating ID) = udot");
   }
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace spart::test {
@@ -16,13 +17,14 @@ struct Outcome {
 Outcome run(const ModelXd& model, const State& s) {
   KinematicsData<double, Dynamic, Dynamic> kin(model);
   DynamicsData<double, Dynamic, Dynamic> dyn(model);
+  DenseDynamicsData<double, Dynamic> dense(model);
   update_kinematics(model, kin, s.R0, s.r0, s.qm, s.u0, s.um);
   Vector6<double> u0dot = Vector6<double>::Zero();
   Eigen::VectorXd umdot, taum;
   Outcome r{};
-  r.forward = forward_dynamics(model, kin, dyn, s.um, s.tau0, s.taum, s.wF0, s.wFm, u0dot, umdot);
-  r.cholesky = forward_dynamics_cholesky(model, kin, dyn, s.um, s.tau0, s.taum, s.wF0, s.wFm, u0dot, umdot);
-  r.floating = floating_inverse_dynamics(model, kin, dyn, s.um, s.umdot, s.wF0, s.wFm, u0dot, taum);
+  r.forward = forward_dynamics(model, kin, dyn, s.tau0, s.taum, s.wF0, s.wFm, u0dot, umdot);
+  r.cholesky = forward_dynamics_cholesky(model, kin, dyn, dense, s.tau0, s.taum, s.wF0, s.wFm, u0dot, umdot);
+  r.floating = floating_inverse_dynamics(model, kin, dyn, s.umdot, s.wF0, s.wFm, u0dot, taum);
   return r;
 }
 
@@ -46,6 +48,48 @@ TEST(SingularInput, JointThatMovesNoInertiaIsReported) {
   EXPECT_FALSE(r.forward);
   EXPECT_FALSE(r.cholesky);
   EXPECT_TRUE(r.floating);  // the base block is still regular
+}
+
+TEST(SingularInput, JointThatMovesAlmostNoInertiaIsNotSingular) {
+  // The same point mass 1 um off the joint's origin: pivot m (1e-6)^2 > 0, so the calls succeed,
+  // with large but finite accelerations, and the pivot is there for the caller to judge.
+  std::mt19937 rng(4);
+  ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
+  Body<double>& tip = model.body(3);
+  tip.inertia.setZero();
+  tip.p_com = Eigen::Vector3d(1, 2, 3).cross(tip.axis).normalized() * 1e-6;  // off the axis
+  const State s = random_state(rng, 3, 3);
+  KinematicsData<double, Dynamic, Dynamic> kin(model);
+  DynamicsData<double, Dynamic, Dynamic> dyn(model);
+  update_kinematics(model, kin, s.R0, s.r0, s.qm, s.u0, s.um);
+  Vector6<double> u0dot = Vector6<double>::Zero();
+  Eigen::VectorXd umdot;
+  EXPECT_TRUE(forward_dynamics(model, kin, dyn, s.tau0, s.taum, s.wF0, s.wFm, u0dot, umdot));
+  EXPECT_GT(std::abs(umdot(2)), 1e6);
+  EXPECT_NEAR(dyn.pivot[3], tip.mass * 1e-12, 1e-3 * tip.mass * 1e-12);
+}
+
+TEST(SingularInput, FloatingBaseWithSingularBaseBlockIsReported) {
+  // Every body a point mass on one line through the base CoM, moved along that line by a
+  // prismatic joint: no inertia about the line, so H0 = P0^T M~_0 P0 is singular.
+  ModelXd model(1, 1);
+  model.base().mass = 10.0;
+  model.base().inertia.setZero();
+  Body<double>& b = model.body(1);
+  b.parent = 0;
+  b.joint = JointType::prismatic;
+  b.coordinate = 0;
+  b.axis = Eigen::Vector3d::UnitX();
+  b.p_joint = Eigen::Vector3d(0.5, 0, 0);
+  b.mass = 2.0;
+  b.inertia.setZero();
+  ASSERT_TRUE(validate(model, ValidationOptions{false}).ok());
+  std::mt19937 rng(6);
+  State s = random_state(rng, 1, 1);
+  s.R0.setIdentity();
+  const Outcome r = run(model, s);
+  EXPECT_FALSE(r.floating);
+  EXPECT_FALSE(r.forward);
 }
 
 TEST(SingularInput, NonFiniteInputIsReported) {

@@ -29,7 +29,7 @@ TEST(BranchFromNonBaseLink, TwistsFollowTheRealParent) {
   ASSERT_TRUE(validate(model).ok());
   const State s = random_state(rng, model.num_coordinates());
   KinematicsData<double, Dynamic, Dynamic> d(model);
-  forward_kinematics(model, s.R0, s.r0, s.qm, d);
+  forward_kinematics(model, d, s.R0, s.r0, s.qm);
   velocities(model, d, s.u0, s.um);
   Eigen::MatrixXd Nm;
   natural_orthogonal_complement(model, d, Nm);
@@ -55,12 +55,12 @@ TEST(BranchFromNonBaseLink, FixedAndRuntimeSizedModelsAgreeBitForBit) {
   const State s = random_state(rng, 8);
   KinematicsData<double, Dynamic, Dynamic> dd(model);
   KinematicsData<double, 8, 8> df;
-  forward_kinematics(model, s.R0, s.r0, s.qm, dd);
-  forward_kinematics(fixed.value, s.R0, s.r0, Eigen::Matrix<double, 8, 1>(s.qm), df);
+  forward_kinematics(model, dd, s.R0, s.r0, s.qm);
+  forward_kinematics(fixed.value, df, s.R0, s.r0, Eigen::Matrix<double, 8, 1>(s.qm));
   velocities(model, dd, s.u0, s.um);
   velocities(fixed.value, df, s.u0, Eigen::Matrix<double, 8, 1>(s.um));
-  accelerations(model, dd, s.um, s.u0dot, s.umdot);
-  accelerations(fixed.value, df, Eigen::Matrix<double, 8, 1>(s.um), s.u0dot, Eigen::Matrix<double, 8, 1>(s.umdot));
+  accelerations(model, dd, s.u0dot, s.umdot);
+  accelerations(fixed.value, df, s.u0dot, Eigen::Matrix<double, 8, 1>(s.umdot));
   for (std::size_t i = 0; i < 9; ++i) {
     // Same operations in the same order on 3-vectors: equal to the last bit.
     EXPECT_EQ(dd.r[i], df.r[i]) << i;

@@ -48,7 +48,7 @@ TEST(DhBuilder, MatchesTheProductOfDhMatrices) {
   const Eigen::Matrix3d R0 = Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
   const Eigen::Vector3d r0(0.3, -0.4, 0.5);
   KinematicsData<double, 4> data(model);
-  forward_kinematics(model, R0, r0, q, data);
+  forward_kinematics(model, data, R0, r0, q);
 
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = R0;

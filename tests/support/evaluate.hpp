@@ -40,10 +40,10 @@ Outputs evaluate_kinematics(const Model& model, const State& s) {
   const Vector3<Scalar> r0 = s.r0.cast<Scalar>();
   const VectorN<Scalar, N> qm = s.qm.cast<Scalar>(), um = s.um.cast<Scalar>(), umdot = s.umdot.cast<Scalar>();
   const Vector6<Scalar> u0 = s.u0.cast<Scalar>(), u0dot = s.u0dot.cast<Scalar>();
-  forward_kinematics(model, R0, r0, qm, data);
+  forward_kinematics(model, data, R0, r0, qm);
   link_inertias(model, data);
   velocities(model, data, u0, um);
-  accelerations(model, data, um, u0dot, umdot);
+  accelerations(model, data, u0dot, umdot);
 
   const int n = model.num_links(), nq = model.num_coordinates();
   Outputs o;
@@ -97,6 +97,7 @@ Outputs evaluate_dynamics(const Model& model, const State& s) {
   constexpr int N = Model::N, NB = Model::NB;
   KinematicsData<Scalar, N, NB> kin(model);
   DynamicsData<Scalar, N, NB> dyn(model);
+  DenseDynamicsData<Scalar, N> dense(model);
   const int n = model.num_links(), nq = model.num_coordinates();
   const VectorN<Scalar, N> qm = s.qm.cast<Scalar>(), um = s.um.cast<Scalar>(), umdot = s.umdot.cast<Scalar>();
   const VectorN<Scalar, N> taum = s.taum.cast<Scalar>();
@@ -128,13 +129,13 @@ Outputs evaluate_dynamics(const Model& model, const State& s) {
   Vector6<Scalar> tau0_id = Vector6<Scalar>::Constant(nan), u0dot_fid = tau0_id, u0dot_fd = tau0_id, u0dot_chol = tau0_id;
   VectorN<Scalar, N> taum_id = VectorN<Scalar, N>::Constant(nq, nan), taum_fid = taum_id, umdot_fd = taum_id,
                      umdot_chol = taum_id;
-  inverse_dynamics(model, kin, dyn, um, u0dot, umdot, wF0, wFm, tau0_id, taum_id);
+  inverse_dynamics(model, kin, dyn, u0dot, umdot, wF0, wFm, tau0_id, taum_id);
   put("tau0_ID", tau0_id); put("taum_ID", taum_id);
-  const bool ok_fid = floating_inverse_dynamics(model, kin, dyn, um, umdot, wF0, wFm, u0dot_fid, taum_fid);
+  const bool ok_fid = floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, u0dot_fid, taum_fid);
   put("u0dot_FID", u0dot_fid); put("taum_FID", taum_fid);
-  const bool ok_fd = forward_dynamics(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot_fd, umdot_fd);
+  const bool ok_fd = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot_fd, umdot_fd);
   put("u0dot_FD", u0dot_fd); put("umdot_FD", umdot_fd);
-  const bool ok_chol = forward_dynamics_cholesky(model, kin, dyn, um, tau0, taum, wF0, wFm, u0dot_chol, umdot_chol);
+  const bool ok_chol = forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_chol, umdot_chol);
   put("u0dot_FDchol", u0dot_chol); put("umdot_FDchol", umdot_chol);
   m["ok_FD"] = Eigen::MatrixXd::Constant(1, 1, ok_fd ? 1.0 : 0.0);
   m["ok_FID"] = Eigen::MatrixXd::Constant(1, 1, ok_fid ? 1.0 : 0.0);

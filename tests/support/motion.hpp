@@ -32,7 +32,7 @@ struct Motion {
   Data now() const {
     Data d(model);
     at(0.0, d);
-    accelerations(model, d, s.um, s.u0dot, s.umdot);
+    accelerations(model, d, s.u0dot, s.umdot);
     return d;
   }
   Eigen::VectorXd qdot() const {

@@ -72,7 +72,8 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
   return m;
 }
 
-/// Uniform [-1, 1] state, accelerations and loads for a model with nq coordinates and nl links.
+/// Uniform [-1, 1] state and accelerations for a model with nq coordinates and, when nl > 0,
+/// loads (wrenches on the base and nl links, tau0, taum).
 inline State random_state(std::mt19937& rng, int nq, int nl = 0) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   State s;
@@ -83,6 +84,7 @@ inline State random_state(std::mt19937& rng, int nq, int nl = 0) {
   s.umdot = Eigen::VectorXd::NullaryExpr(nq, [&] { return u(rng); });
   s.u0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
   s.u0dot = Vector6<double>::NullaryExpr([&] { return u(rng); });
+  if (nl == 0) return s;  // kinematics only: the loads stay zero and draw nothing
   s.wF0 = Vector6<double>::NullaryExpr([&] { return u(rng); });
   s.wFm = Eigen::MatrixXd::NullaryExpr(6, nl, [&] { return u(rng); });
   s.tau0 = Vector6<double>::NullaryExpr([&] { return u(rng); });

@@ -126,17 +126,18 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
       const int s = model.bodies[ki].parent;
       const auto ks = static_cast<std::size_t>(s);
       W = shift_wrench(W, kin.r[ki] - kin.r[ks]);
-      const Vector3<Scalar> dr = kin.r[kk] - kin.r[ks], dv = vel(kk) - vel(ks);
       if (s == 0) {
         C0m.col(ck).template head<3>().noalias() = R0.transpose() * W.template head<3>();
         C0m.col(ck).template tail<3>() = W.template tail<3>();
-        for (int c = 0; c < 3; ++c) {
-          const Vector3<Scalar> e = R0.col(c), a = w0.cross(e);
-          Cm0(ck, c) = alpha.dot(a) + beta.dot(a.cross(dr) + e.cross(dv)) + gamma.dot(e);
-        }
+        // Base column l: a = w0 x e_l, c = e_l (e_l = R0 column l), b' = a x dr + e_l x dv, so
+        // C(k, l) = a.(alpha + dr x beta) + e_l.(gamma + dv x beta) = e_l.(x x w0 + y): one row.
+        const Vector3<Scalar> x = alpha + (kin.r[kk] - kin.r[0]).cross(beta);
+        const Vector3<Scalar> y = gamma + (vel(kk) - vel(0)).cross(beta);
+        Cm0.row(ck).template head<3>().noalias() = (R0.transpose() * (x.cross(w0) + y)).transpose();
       } else if (model.bodies[ks].coordinate >= 0) {
         const int cs = model.bodies[ks].coordinate;
         Cm(cs, ck) = dyn.motion[ks].dot(W);
+        const Vector3<Scalar> dr = kin.r[kk] - kin.r[ks], dv = vel(kk) - vel(ks);
         const Vector3<Scalar> a = dyn.motion_rate[ks].template head<3>(), c = dyn.motion[ks].template head<3>();
         const Vector3<Scalar> b = dyn.motion_rate[ks].template tail<3>() + a.cross(dr) + c.cross(dv);
         Cm(ck, cs) = alpha.dot(a) + beta.dot(b) + gamma.dot(c);

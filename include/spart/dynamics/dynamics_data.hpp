@@ -44,16 +44,15 @@ struct DynamicsData {
   Array<Vector3<Scalar>, NBodies> relative_momentum{};
   Array<Matrix3<Scalar>, NBodies> velocity_moment{};
   Array<Matrix3<Scalar>, NBodies> spin_inertia{};
-  /// Cholesky route of forward dynamics: H, its factor and the right-hand side.
-  JointSpaceMatrix<Scalar, N> generalized_inertia;
-  Eigen::LLT<JointSpaceMatrix<Scalar, N>> cholesky;
-  JointSpaceVector<Scalar, N> rhs;
 
-  DynamicsData() = default;
+  /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
+  DynamicsData() {
+    if constexpr (NB != Dynamic) resize(NBodies);
+  }
   /// Sized for the model (allocates only when the model is Dynamic).
-  explicit DynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies(), model.num_coordinates()); }
+  explicit DynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies()); }
 
-  void resize(int num_bodies, int num_coordinates) {
+  void resize(int num_bodies) {
     detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);
@@ -73,6 +72,25 @@ struct DynamicsData {
       articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
       relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
     }
+  }
+};
+
+/// Workspace of forward_dynamics_cholesky only: the dense H, its factor and the right-hand
+/// side, (6 + n)^2 + 2 (6 + n) scalars that the O(n) algorithms do not need.
+template <class Scalar, int N>
+struct DenseDynamicsData {
+  JointSpaceMatrix<Scalar, N> generalized_inertia;
+  Eigen::LLT<JointSpaceMatrix<Scalar, N>> cholesky;
+  JointSpaceVector<Scalar, N> rhs;
+
+  /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
+  DenseDynamicsData() {
+    if constexpr (N != Dynamic) resize(N);
+  }
+  template <int NB>
+  explicit DenseDynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_coordinates()); }
+
+  void resize(int num_coordinates) {
     // factor an identity once: sizes the factor's storage (allocating only when Dynamic) and
     // leaves every member of the LLT initialized
     generalized_inertia.setIdentity(6 + num_coordinates, 6 + num_coordinates);
@@ -81,5 +99,21 @@ struct DynamicsData {
     rhs.setZero(6 + num_coordinates);
   }
 };
+
+namespace detail {
+/// Debug-build checks of the sizes a dynamics call relies on (eigen_assert: compiled out with
+/// NDEBUG, like Eigen's own). wFm needs one column per link, fixed-joint links included.
+template <class Scalar, int N, int NB, class DF0, class DFm>
+void check_wrench_sizes(const Model<Scalar, N, NB>& model, const DynamicsData<Scalar, N, NB>& dyn,
+                        const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm) noexcept {
+  static_assert(DFm::ColsAtCompileTime == Dynamic || NB == Dynamic || DFm::ColsAtCompileTime == NB,
+                "wFm needs one column per link (NB), fixed-joint links included");
+  static_assert(DFm::RowsAtCompileTime == Dynamic || DFm::RowsAtCompileTime == 6, "wFm is 6 x NB");
+  static_assert(DF0::SizeAtCompileTime == Dynamic || DF0::SizeAtCompileTime == 6, "wF0 is a 6-vector");
+  eigen_assert(wFm.rows() == 6 && wFm.cols() == model.num_links() && wF0.size() == 6);
+  eigen_assert(static_cast<int>(dyn.composite.size()) == model.num_bodies());
+  (void)model; (void)dyn; (void)wF0; (void)wFm;
+}
+}  // namespace detail
 
 }  // namespace spart

@@ -21,18 +21,21 @@ namespace spart {
 ///  3. base: (P0^T M^_0 P0) u0dot = tau0 - P0^T eta_0 (6x6 Cholesky); outward: for each body
 ///     qddot_i = (tau_i - p_i^T eta_i - psi_i^T (B_ip tdot_p + beta_i)) / d_i, tdot_i = ... + p_i qddot_i.
 /// B and Bdot are applied as shifts (cross products); O(n). Writes the twist rates into
-/// kin.twist_rate and the articulated quantities into dyn. Needs forward_kinematics,
-/// link_inertias and velocities (same um). Returns false when a pivot d_i or the base block is
+/// kin.twist_rate and the articulated quantities into dyn. Needs update_kinematics (or
+/// forward_kinematics, link_inertias and velocities). Returns false when a pivot d_i or the base block is
 /// not positive (a joint that moves no inertia) or the result is not finite; the outputs are
-/// then unreliable (NaN or infinite where the singularity reaches).
-template <class Scalar, int N, int NB, class DM, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
+/// then unreliable (a zero pivot makes every output NaN).
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
 bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
-                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
-                      const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
+                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DT0>& tau0,
+                      const Eigen::MatrixBase<DTm>& taum,
                       const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                       D0d&& u0dot, DMd&& umdot) noexcept {
   if constexpr (detail::Plain<DMd>::RowsAtCompileTime == Dynamic) umdot.derived().resize(model.num_coordinates());
   const int nb = model.num_bodies();
+  detail::check_wrench_sizes(model, dyn, wF0, wFm);
+  eigen_assert(taum.size() == model.num_coordinates());
+  const VectorN<Scalar, N>& um = kin.joint_rates;
   bool ok = true;
   // 1. outward: own inertia and bias of every body, velocity-product accelerations
   for (int i = 0; i < nb; ++i) {
@@ -125,28 +128,29 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
 
 /// The same accelerations through the dense equation of motion: H by generalized_inertia,
 /// C u - N^T wF by inverse_dynamics at zero acceleration, then a Cholesky solve of
-/// H udot = tau - (C u - N^T wF) in dyn (O(n^3)). For comparison and tests; prefer
-/// forward_dynamics. Writes the twist rates into kin.twist_rate. Returns false when H is not
-/// positive definite or the result is not finite.
-template <class Scalar, int N, int NB, class DM, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
+/// H udot = tau - (C u - N^T wF) in `dense` (O(n^3), and (6 + n)^2 scalars of workspace). For
+/// comparison and tests; prefer forward_dynamics. Writes the twist rates into kin.twist_rate.
+/// Returns false when H is not positive definite or the result is not finite.
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
 bool forward_dynamics_cholesky(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
-                               DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
+                               DynamicsData<Scalar, N, NB>& dyn, DenseDynamicsData<Scalar, N>& dense,
                                const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
-                               const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                               D0d&& u0dot, DMd&& umdot) noexcept {
+                               const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm, D0d&& u0dot,
+                               DMd&& umdot) noexcept {
   const int nq = model.num_coordinates();
   if constexpr (detail::Plain<DMd>::RowsAtCompileTime == Dynamic) umdot.derived().resize(nq);
-  generalized_inertia(model, kin, dyn, dyn.generalized_inertia);
-  inverse_dynamics(model, kin, dyn, um, Vector6<Scalar>::Zero(), VectorN<Scalar, N>::Zero(nq), wF0, wFm,
-                   dyn.rhs.template head<6>(), dyn.rhs.tail(nq));
-  dyn.rhs.template head<6>() = tau0 - dyn.rhs.template head<6>();
-  dyn.rhs.tail(nq) = taum - dyn.rhs.tail(nq);
-  dyn.cholesky.compute(dyn.generalized_inertia);
-  dyn.cholesky.solveInPlace(dyn.rhs);
-  u0dot = dyn.rhs.template head<6>();
-  umdot = dyn.rhs.tail(nq);
-  accelerations(model, kin, um, u0dot, umdot);
-  return dyn.cholesky.info() == Eigen::Success && dyn.rhs.allFinite();
+  eigen_assert(dense.rhs.size() == 6 + nq && taum.size() == nq);
+  generalized_inertia(model, kin, dyn, dense.generalized_inertia);
+  inverse_dynamics(model, kin, dyn, Vector6<Scalar>::Zero(), VectorN<Scalar, N>::Zero(nq), wF0, wFm,
+                   dense.rhs.template head<6>(), dense.rhs.tail(nq));
+  dense.rhs.template head<6>() = tau0 - dense.rhs.template head<6>();
+  dense.rhs.tail(nq) = taum - dense.rhs.tail(nq);
+  dense.cholesky.compute(dense.generalized_inertia);
+  dense.cholesky.solveInPlace(dense.rhs);
+  u0dot = dense.rhs.template head<6>();
+  umdot = dense.rhs.tail(nq);
+  accelerations(model, kin, u0dot, umdot);
+  return dense.cholesky.info() == Eigen::Success && dense.rhs.allFinite();
 }
 
 }  // namespace spart

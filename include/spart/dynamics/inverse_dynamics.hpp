@@ -20,6 +20,7 @@ void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData
                          const Eigen::MatrixBase<DFm>& wFm, Eigen::MatrixBase<DT0>& tau0,
                          Eigen::MatrixBase<DTm>& taum) noexcept {
   const int nb = model.num_bodies();
+  detail::check_wrench_sizes(model, dyn, wF0, wFm);
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Vector3<Scalar> w = kin.twist[k].template head<3>();
@@ -50,16 +51,17 @@ void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData
 /// column per link, fixed-joint links included), each [torque; force] at the CoM, inertial:
 /// [tau0; taum] = H udot + C u - N^T wF. One outward pass (accelerations, Eq. 22-23) and one
 /// inward pass, O(n). Writes the twist rates into kin.twist_rate and each joint's transmitted
-/// wrench into dyn.wrench. Needs forward_kinematics, link_inertias and velocities (same um).
+/// wrench into dyn.wrench. Needs update_kinematics (or forward_kinematics, link_inertias and
+/// velocities).
 /// Non-finite input propagates to the outputs.
-template <class Scalar, int N, int NB, class DM, class D0d, class DMd, class DF0, class DFm, class DT0, class DTm>
+template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DT0, class DTm>
 void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
-                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
-                      const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
+                      DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<D0d>& u0dot,
+                      const Eigen::MatrixBase<DMd>& umdot,
                       const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                       DT0&& tau0, DTm&& taum) noexcept {
   if constexpr (detail::Plain<DTm>::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
-  accelerations(model, kin, um, u0dot, umdot);
+  accelerations(model, kin, u0dot, umdot);
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, tau0, taum);
 }
 
@@ -70,16 +72,16 @@ void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
 /// H0m^T u0dot is p_j^T M~_j (the base acceleration carried rigidly to body j). O(n).
 /// Writes the resulting twist rates into kin.twist_rate and composite inertias into dyn.
 /// Returns false (outputs then unreliable) when H0 is not positive definite or the result is
-/// not finite. Needs forward_kinematics, link_inertias and velocities (same um).
-template <class Scalar, int N, int NB, class DM, class DMd, class DF0, class DFm, class D0d, class DTm>
+/// not finite. Needs update_kinematics.
+template <class Scalar, int N, int NB, class DMd, class DF0, class DFm, class D0d, class DTm>
 bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
-                               DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DM>& um,
-                               const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
+                               DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DMd>& umdot,
+                               const Eigen::MatrixBase<DF0>& wF0,
                                const Eigen::MatrixBase<DFm>& wFm, D0d&& u0dot,
                                DTm&& taum) noexcept {
   if constexpr (detail::Plain<DTm>::RowsAtCompileTime == Dynamic) taum.derived().resize(model.num_coordinates());
   Vector6<Scalar> b0;
-  accelerations(model, kin, um, Vector6<Scalar>::Zero(), umdot);
+  accelerations(model, kin, Vector6<Scalar>::Zero(), umdot);
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, b0, taum);
   composite_inertias(model, kin, dyn);
   const Matrix3<Scalar>& R0 = kin.R[0];

@@ -13,9 +13,9 @@ namespace spart {
 /// CoM, inertial) and joint variables qm. Outward pass over the tree, Eq. (2)-(3), (8).
 /// Non-finite inputs propagate as NaN to the outputs; nothing else happens.
 template <class Scalar, int N, int NB, class DerivedR, class Derivedr, class DerivedQ>
-void forward_kinematics(const Model<Scalar, N, NB>& model, const Eigen::MatrixBase<DerivedR>& R0,
-                        const Eigen::MatrixBase<Derivedr>& r0, const Eigen::MatrixBase<DerivedQ>& qm,
-                        KinematicsData<Scalar, N, NB>& data) noexcept {
+void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
+                        const Eigen::MatrixBase<DerivedR>& R0, const Eigen::MatrixBase<Derivedr>& r0,
+                        const Eigen::MatrixBase<DerivedQ>& qm) noexcept {
   data.R[0] = R0;
   data.r[0] = r0;
   const int nb = model.num_bodies();

@@ -21,12 +21,17 @@ struct KinematicsData {
   Array<Vector6<Scalar>, NBodies> twist{};    ///< [angular velocity; CoM velocity] [t0, tL]
   Array<Vector6<Scalar>, NBodies> twist_rate{};  ///< time derivative of the twist [t0dot, tLdot]
   Array<Matrix3<Scalar>, NBodies> inertia{};  ///< inertia about the CoM, inertial frame [I0, Im]
+  VectorN<Scalar, N> joint_rates;             ///< the um given to velocities() [um]
 
-  KinematicsData() = default;
+  /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
+  KinematicsData() {
+    if constexpr (NB != Dynamic && N != Dynamic) resize(NBodies, N);
+  }
   /// Sized for the model (allocates only when the model is Dynamic).
-  explicit KinematicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies()); }
+  explicit KinematicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies(), model.num_coordinates()); }
 
-  void resize(int num_bodies) {
+  void resize(int num_bodies, int num_coordinates) {
+    joint_rates.setZero(num_coordinates);
     detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(R_joint, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(r_joint, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(axis, num_bodies);

@@ -13,7 +13,7 @@ void update_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar,
                        const Eigen::MatrixBase<DR>& R0, const Eigen::MatrixBase<Dr>& r0,
                        const Eigen::MatrixBase<DQ>& qm, const Eigen::MatrixBase<D0>& u0,
                        const Eigen::MatrixBase<DM>& um) noexcept {
-  forward_kinematics(model, R0, r0, qm, data);
+  forward_kinematics(model, data, R0, r0, qm);
   link_inertias(model, data);
   velocities(model, data, u0, um);
 }

@@ -34,10 +34,13 @@ Matrix6<Scalar> base_twist_matrix(const KinematicsData<Scalar, N, NB>& data) noe
 }
 
 /// Twists t_i = [omega_i; CoM velocity] of the base and every link (Eq. 21, 11), each
-/// propagated from its actual parent (correct on any tree). Needs forward_kinematics.
+/// propagated from its actual parent (correct on any tree); keeps um in data.joint_rates for
+/// the calls that need the rates again (accelerations, dynamics). Needs forward_kinematics.
 template <class Scalar, int N, int NB, class Derived0, class DerivedM>
 void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
                 const Eigen::MatrixBase<Derived0>& u0, const Eigen::MatrixBase<DerivedM>& um) noexcept {
+  eigen_assert(um.size() == model.num_coordinates() && data.joint_rates.size() == model.num_coordinates());
+  data.joint_rates = um;
   data.twist[0].template head<3>().noalias() = data.R[0] * u0.template head<3>();
   data.twist[0].template tail<3>() = u0.template tail<3>();
   for (int i = 1; i < model.num_bodies(); ++i) {
@@ -60,14 +63,14 @@ void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>
   }
 }
 
-/// Twist rates (Eq. 22-23) for joint rates um, base acceleration u0dot = [body-frame angular acceleration;
-/// inertial CoM acceleration] and joint accelerations umdot. Needs velocities() for the same
-/// (u0, um): the twists it stored are used here (SPART's Accelerations also takes u0; it is
-/// not needed).
-template <class Scalar, int N, int NB, class DerivedM, class Derived0d, class DerivedMd>
+/// Twist rates (Eq. 22-23) for the base acceleration u0dot = [body-frame angular acceleration;
+/// inertial CoM acceleration] and joint accelerations umdot. Needs velocities(): the twists and
+/// joint rates it stored are used here (SPART's Accelerations takes u0 and um again).
+template <class Scalar, int N, int NB, class Derived0d, class DerivedMd>
 void accelerations(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
-                   const Eigen::MatrixBase<DerivedM>& um,
                    const Eigen::MatrixBase<Derived0d>& u0dot, const Eigen::MatrixBase<DerivedMd>& umdot) noexcept {
+  eigen_assert(umdot.size() == model.num_coordinates());
+  const VectorN<Scalar, N>& um = data.joint_rates;
   // Eq. (22): Omega_0 P_0 u0 = omega_0 x omega_0 = 0, so the base needs no velocity term.
   data.twist_rate[0].template head<3>().noalias() = data.R[0] * u0dot.template head<3>();
   data.twist_rate[0].template tail<3>() = u0dot.template tail<3>();
