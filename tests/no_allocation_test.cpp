@@ -110,6 +110,32 @@ int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umd
   return guard.heap_uses();
 }
 
+/// One of each controller, configured for the last body: a square reaction maneuver when the
+/// model has up to 6 coordinates (base angular rows first, then the point's twist rows).
+template <class Model>
+struct Controllers {
+  using Scalar = typename Model::Scalar;
+  static constexpr int N = Model::N, NB = Model::NB;
+  spart::ResolvedMotionRate<Scalar, N, NB> rmrc;
+  spart::ReactionManeuver<Scalar, N, NB> drm;
+  spart::FloatingBaseJacobian<Scalar, N, NB> map;
+  explicit Controllers(const Model& model)
+      : rmrc(model, rmrc_options(model)), drm(model, drm_options(model)), map(model) {}
+  static spart::ResolvedMotionRateOptions<Scalar, N> rmrc_options(const Model& model) {
+    spart::ResolvedMotionRateOptions<Scalar, N> o;
+    o.body = model.num_links();
+    o.max_rate = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(1));
+    return o;
+  }
+  static spart::ReactionManeuverOptions<Scalar> drm_options(const Model& model) {
+    spart::ReactionManeuverOptions<Scalar> o;
+    o.body = model.num_links();
+    const int nq = model.num_coordinates();
+    for (int i = 0; i < nq && i < 9; ++i) (i < 3 ? o.base_rows(i) : o.task_rows(i - 3)) = Scalar(1);
+    return o;
+  }
+};
+
 /// Every dynamics call, on workspaces and outputs built (and sized) before the guard.
 template <class Model, class Vq>
 int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot) {
@@ -133,6 +159,8 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   spart::Vector6<Scalar> u0;
   u0 << Scalar(0.1), Scalar(0.2), Scalar(0.3), Scalar(0.4), Scalar(0.5), Scalar(0.6);
 
+  Controllers<Model> controllers(model);
+
   NoAllocation guard;
   spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
   spart::composite_inertias(model, kin, dyn);
@@ -144,6 +172,12 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   bool ok = spart::floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, u0dot, taum);
   ok = spart::forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
   ok = spart::forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+  // controllers, configured before the guard
+  const int nb = model.num_bodies() - 1;
+  spart::Vector6<Scalar> twist = spart::Vector6<Scalar>::Constant(Scalar(0.01)), zero6 = spart::Vector6<Scalar>::Zero();
+  ok = controllers.rmrc(model, kin, dyn, twist, zero6).allFinite() && ok;
+  ok = controllers.drm(model, kin, dyn, zero6, twist, zero6).allFinite() && ok;
+  ok = controllers.map.update(model, kin, dyn, nb, kin.r[static_cast<std::size_t>(nb)]) && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

@@ -58,6 +58,22 @@ int main() {
   if (!(energy > 0) || !spart::linear_momentum(arm.model, d).allFinite() ||
       !spart::angular_momentum(arm.model, d, spart::center_of_mass(arm.model, d)).allFinite())
     return 9;
+  // Controllers: a desired-reaction maneuver (base yaw + end-effector yaw, x, y) and RMRC.
+  spart::ReactionManeuverOptions<double> drm_options;
+  drm_options.body = 4;
+  drm_options.point = arm.end_effector.p;
+  drm_options.base_rows << 0, 0, 1, 0, 0, 0;
+  drm_options.task_rows << 0, 0, 1, 1, 1, 0;
+  spart::ReactionManeuver<double, 4> drm(arm.model, drm_options);
+  spart::ResolvedMotionRateOptions<double, 4> rmrc_options;
+  rmrc_options.body = 4;
+  rmrc_options.task_rows << 0, 0, 1, 1, 1, 0;
+  spart::ResolvedMotionRate<double, 4> rmrc(arm.model, rmrc_options);
+  spart::Vector6<double> target = spart::Vector6<double>::Zero();
+  target(3) = 0.01;
+  if (!drm.valid() || !drm(arm.model, d, dyn, spart::Vector6<double>::Zero(), target, spart::Vector6<double>::Zero()).allFinite())
+    return 10;
+  if (!rmrc(arm.model, d, dyn, target, spart::Vector6<double>::Zero()).allFinite()) return 11;
   std::puts("no-exceptions build OK");
   return 0;
 }

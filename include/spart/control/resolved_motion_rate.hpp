@@ -1,0 +1,92 @@
+// spart/control/resolved_motion_rate.hpp - resolved motion-rate control: a desired twist of a
+// point on the arm -> joint rates, on a floating base (through the generalized Jacobian) or a
+// fixed one, by damped least squares, with joint-rate limits.
+#pragma once
+
+#include "spart/control/floating_base_jacobian.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <limits>
+
+namespace spart {
+
+template <class Scalar, int N>
+struct ResolvedMotionRateOptions {
+  /// Body carrying the controlled point, and the point in that body's CoM frame.
+  int body = 0;
+  Vector3<Scalar> point = Vector3<Scalar>::Zero();
+  /// true: free-floating base, the base moves to conserve the momentum (J*); false: base held.
+  bool floating_base = true;
+  /// Rows of the twist [omega; v] to control (1 = controlled), e.g. a planar task x, y, yaw.
+  Vector6<Scalar> task_rows = Vector6<Scalar>::Ones();
+  /// Damping lambda of the least-squares solve, in the units of the Jacobian (m for linear rows).
+  Scalar damping = Scalar(1e-3);
+  /// Joint-rate limits (> 0); the whole solution is scaled down so none is exceeded. Default:
+  /// none (infinite; a Dynamic vector left empty means the same).
+  VectorN<Scalar, N> max_rate = no_limits();
+
+ private:
+  static VectorN<Scalar, N> no_limits() {
+    if constexpr (N == Dynamic) return VectorN<Scalar, N>();
+    else return VectorN<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
+  }
+};
+
+/// um = A^T (A A^T + lambda^2 1)^-1 (S t_des - S J0 H0^-1 M') with A = S J* (floating) or
+/// A = S Jm (fixed base), S the selection of task rows, then uniformly scaled to the rate limits.
+/// Near a singularity the damping keeps |um| bounded (the error along the lost direction is left);
+/// lambda = 0 gives the exact (minimum-norm) solution away from singularities.
+template <class Scalar, int N, int NB = N>
+class ResolvedMotionRate {
+ public:
+  using Options = ResolvedMotionRateOptions<Scalar, N>;
+
+  ResolvedMotionRate(const Model<Scalar, N, NB>& model, const Options& options)
+      : options_(options), map_(model) {
+    rates_.setZero(model.num_coordinates());
+    A_.setZero(6, model.num_coordinates());
+    if (options_.max_rate.size() != model.num_coordinates())
+      options_.max_rate = VectorN<Scalar, N>::Constant(model.num_coordinates(), std::numeric_limits<Scalar>::infinity());
+  }
+
+  /// Joint rates for the desired twist [omega; point velocity] (inertial) of the point, given the
+  /// system's generalized momentum M' (FloatingBaseJacobian::momentum; zero when starting at rest).
+  /// Needs update_kinematics for the current state. Non-finite input gives non-finite rates.
+  template <class DT, class DP>
+  const VectorN<Scalar, N>& operator()(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                       DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DT>& desired_twist,
+                                       const Eigen::MatrixBase<DP>& momentum) noexcept {
+    const auto k = static_cast<std::size_t>(options_.body);
+    const Vector3<Scalar> p = kin.r[k] + kin.R[k] * options_.point;
+    map_.update(model, kin, dyn, options_.body, p);
+    Vector6<Scalar> error = desired_twist;
+    if (options_.floating_base) error.noalias() -= map_.J0() * map_.base_drift(momentum);
+    const Matrix6N<Scalar, N>& J = options_.floating_base ? map_.generalized() : map_.Jm();
+    A_ = options_.task_rows.asDiagonal() * J;
+    error = options_.task_rows.asDiagonal() * error;
+    Matrix6<Scalar> system;
+    system.noalias() = A_ * A_.transpose();
+    system.diagonal().array() += options_.damping * options_.damping;
+    // rows not controlled: an identity row with a zero right-hand side, so that the 6x6 solve is
+    // the reduced one
+    system.diagonal() += (Vector6<Scalar>::Ones() - options_.task_rows);
+    const Eigen::LDLT<Matrix6<Scalar>> ldlt(system);
+    rates_.noalias() = A_.transpose() * ldlt.solve(error);
+    const Scalar scale = (rates_.cwiseAbs().array() / options_.max_rate.array()).maxCoeff();
+    if (scale > Scalar(1)) rates_ /= scale;
+    return rates_;
+  }
+
+  const Options& options() const noexcept { return options_; }
+  /// The map of the last call (J0, Jm, J*, H0, H0m).
+  const FloatingBaseJacobian<Scalar, N, NB>& map() const noexcept { return map_; }
+
+ private:
+  Options options_;
+  FloatingBaseJacobian<Scalar, N, NB> map_;
+  Matrix6N<Scalar, N> A_;
+  VectorN<Scalar, N> rates_;
+};
+
+}  // namespace spart

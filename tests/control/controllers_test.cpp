@@ -1,0 +1,237 @@
+// Velocity-level controllers in closed loop with the free-floating kinematics: the joint rates
+// the controller commands are applied exactly, and the base moves as momentum conservation
+// dictates, u0 = H0^-1 (M' - H0m um). Integrated by RK4 (attitude as a unit quaternion).
+#include "../support/random_models.hpp"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace spart::test {
+namespace {
+
+template <int N>
+struct FreeFloating {
+  using Vq = VectorN<double, N>;
+  struct State {
+    Eigen::Quaterniond q0;
+    Eigen::Vector3d r0;
+    Vq qm;
+  };
+  struct Rate {
+    Eigen::Vector4d dq0;
+    Eigen::Vector3d dr0;
+    Vq dqm;
+  };
+  /// Controller: joint rates for the current kinematics at time t (it may use dyn).
+  using Controller = std::function<Vq(const KinematicsData<double, N>&, DynamicsData<double, N>&, double)>;
+
+  const Model<double, N>& model;
+  Vector6<double> momentum = Vector6<double>::Zero();
+  KinematicsData<double, N> kin{model};
+  DynamicsData<double, N> dyn{model};
+  FloatingBaseJacobian<double, N> map{model};
+  Vector6<double> last_u0 = Vector6<double>::Zero();  // base velocity of the last rate() call
+
+  Vector6<double> base_velocity(const State& x, const Vq& um) {
+    update_kinematics(model, kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(), Vq::Zero());
+    map.update(model, kin, dyn, 0, kin.r[0]);
+    return map.base_velocity(momentum, um);
+  }
+  Rate rate(const State& x, double t, const Controller& c) {
+    update_kinematics(model, kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(), Vq::Zero());
+    const Vq um = c(kin, dyn, t);
+    const Vector6<double> u0 = base_velocity(x, um);
+    last_u0 = u0;
+    const Eigen::Quaterniond w(0.0, u0(0), u0(1), u0(2));
+    return {0.5 * (x.q0 * w).coeffs(), u0.tail<3>(), um};
+  }
+  static State advance(const State& x, const Rate& r, double h) {
+    State y;
+    y.q0.coeffs() = x.q0.coeffs() + h * r.dq0;
+    y.q0.normalize();
+    y.r0 = x.r0 + h * r.dr0;
+    y.qm = x.qm + h * r.dqm;
+    return y;
+  }
+  State step(const State& x, double t, double h, const Controller& c) {
+    const Rate k1 = rate(x, t, c), k2 = rate(advance(x, k1, h / 2), t + h / 2, c);
+    const Rate k3 = rate(advance(x, k2, h / 2), t + h / 2, c), k4 = rate(advance(x, k3, h), t + h, c);
+    Rate s{(k1.dq0 + 2 * k2.dq0 + 2 * k3.dq0 + k4.dq0) / 6, (k1.dr0 + 2 * k2.dr0 + 2 * k3.dr0 + k4.dr0) / 6,
+           (k1.dqm + 2 * k2.dqm + 2 * k3.dqm + k4.dqm) / 6};
+    return advance(x, s, h);
+  }
+};
+
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+TEST(ZeroReactionManeuver, BaseAttitudeStaysFixedWhileTheEndEffectorMoves) {
+  // 6-joint arm: base angular velocity (3 rows) and end-effector velocity (3 rows) imposed.
+  std::mt19937 rng(11);
+  const auto built = resize_model<6, 6>(random_tree({0, 1, 2, 3, 4, 5}, rng, JointMix::revolute));
+  ASSERT_TRUE(built.ok());
+  const Model<double, 6>& model = built.value;
+  ReactionManeuverOptions<double> o;
+  o.body = 6;
+  o.point = Eigen::Vector3d(0.1, 0.0, 0.0);
+  o.base_rows << 1, 1, 1, 0, 0, 0;
+  o.task_rows << 0, 0, 0, 1, 1, 1;
+  ReactionManeuver<double, 6> zrm(model, o);
+  ASSERT_TRUE(zrm.valid());
+  FreeFloating<6> plant{model};
+  FreeFloating<6>::State x{Eigen::Quaterniond(random_rotation(rng)), Eigen::Vector3d::Zero(),
+                           VectorN<double, 6>::Constant(0.4)};
+  const Eigen::Vector3d velocity(0.02, -0.01, 0.015);  // end-effector, m/s
+  Vector6<double> task = Vector6<double>::Zero();
+  task.tail<3>() = velocity;
+  const auto controller = [&](const KinematicsData<double, 6>& kin, DynamicsData<double, 6>& dyn, double) {
+    return VectorN<double, 6>(zrm(model, kin, dyn, Vector6<double>::Zero(), task, plant.momentum));
+  };
+  const Eigen::Matrix3d R_start = x.q0.toRotationMatrix();
+  plant.rate(x, 0, controller);
+  const Eigen::Vector3d p_start = plant.kin.r[6] + plant.kin.R[6] * o.point;
+  const double h = 0.01, T = 2.0;
+  double drift = 0;
+  for (int k = 0; k < static_cast<int>(T / h); ++k) {
+    x = plant.step(x, k * h, h, controller);
+    drift = std::max(drift, rotation_vector(x.q0.toRotationMatrix() * R_start.transpose()).norm());
+  }
+  plant.rate(x, T, controller);
+  const Eigen::Vector3d p_end = plant.kin.r[6] + plant.kin.R[6] * o.point;
+  // The end effector went where it was sent (RK4 with smooth rates: ~1e-10 m), the joints moved
+  // (so the test is not trivial), and the base did not turn. Measured: drift 4e-18 rad,
+  // end-effector error 3e-13 m.
+  EXPECT_LT((p_end - p_start - T * velocity).norm(), 1e-8);
+  EXPECT_GT((x.qm - VectorN<double, 6>::Constant(0.4)).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT(drift, 1e-6);
+  std::printf("ZRM: base attitude drift %.2e rad, end-effector error %.2e m\n", drift,
+              (p_end - p_start - T * velocity).norm());
+}
+
+TEST(DesiredReactionManeuver, BaseTurnsAtTheCommandedRateWhileTheEndEffectorHolds) {
+  // NPS arm (planar, 4 joints): base yaw rate imposed, end-effector x, y and yaw held.
+  const auto arm = nps_arm();
+  ReactionManeuverOptions<double> o;
+  o.body = 4;
+  o.point = arm.end_effector.p;
+  o.base_rows << 0, 0, 1, 0, 0, 0;
+  o.task_rows << 0, 0, 1, 1, 1, 0;
+  ReactionManeuver<double, 4> drm(arm.model, o);
+  ASSERT_TRUE(drm.valid());
+  FreeFloating<4> plant{arm.model};
+  // a start from which the 2 s maneuver stays clear of singular G (|det G| >= 2e-2 on the way)
+  FreeFloating<4>::State x{Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(0.2, 1.0, 1.2, 0.8)};
+  Vector6<double> base = Vector6<double>::Zero();
+  base(2) = 0.01;  // rad/s about the base z axis
+  const auto controller = [&](const KinematicsData<double, 4>& kin, DynamicsData<double, 4>& dyn, double) {
+    return Eigen::Vector4d(drm(arm.model, kin, dyn, base, Vector6<double>::Zero(), plant.momentum));
+  };
+  plant.rate(x, 0, controller);
+  const Eigen::Vector3d p_start = plant.kin.r[4] + plant.kin.R[4] * o.point;
+  const double h = 0.01;
+  double worst_rate = 0;
+  for (int k = 0; k < 200; ++k) {
+    x = plant.step(x, k * h, h, controller);
+    plant.rate(x, (k + 1) * h, controller);
+    worst_rate = std::max(worst_rate, std::abs(plant.last_u0(2) - 0.01));
+  }
+  plant.rate(x, 2.0, controller);
+  const Eigen::Vector3d p_end = plant.kin.r[4] + plant.kin.R[4] * o.point;
+  const double yaw = rotation_vector(x.q0.toRotationMatrix()).z();
+  // the base yaw rate is imposed exactly (round-off); over 2 s the base turned 0.02 rad (RK4
+  // error ~1e-10) while the end effector stayed put. Measured: rate error 2e-17 rad/s, yaw exact
+  // to 1e-10, end effector 2e-15 m.
+  EXPECT_LT(worst_rate, 1e-12);
+  EXPECT_NEAR(yaw, 0.02, 1e-8);
+  std::printf("DRM: base rate error %.2e rad/s, yaw %.10f rad, end-effector motion %.2e m\n", worst_rate, yaw,
+              (p_end - p_start).norm());
+  EXPECT_LT((p_end - p_start).norm(), 1e-8);
+}
+
+TEST(DesiredReactionManeuver, BoundedAdjugateStaysFiniteThroughASingularity) {
+  // NPS arm stretched out (q2 = q3 = q4 -> 0): the end effector cannot move along the arm, G is
+  // singular. The plain inverse (unbounded k) grows like 1/eps; the bounded form does not.
+  const auto arm = nps_arm();
+  ReactionManeuverOptions<double> o;
+  o.body = 4;
+  o.point = arm.end_effector.p;
+  o.base_rows << 0, 0, 1, 0, 0, 0;
+  o.task_rows << 0, 0, 1, 1, 1, 0;
+  o.max_gain = 5e3;  // above 1/|det G| ~ 4e3 in the working region (det G carries G's units)
+  ReactionManeuverOptions<double> plain = o;
+  plain.max_gain = std::numeric_limits<double>::infinity();
+  ReactionManeuver<double, 4> bounded(arm.model, o), inverse(arm.model, plain);
+  KinematicsData<double, 4> kin(arm.model);
+  DynamicsData<double, 4> dyn(arm.model);
+  Vector6<double> task = Vector6<double>::Zero();
+  task(3) = 0.05;  // along the stretched arm
+  double away_bounded = 0, away_inverse = 0, near_bounded = 0, near_inverse = 0;
+  for (double eps : {0.5, 1e-2, 1e-4, 1e-6}) {
+    update_kinematics(arm.model, kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                      Eigen::Vector4d(0.0, eps, eps, eps), Vector6<double>::Zero(), Eigen::Vector4d::Zero());
+    const double b = bounded(arm.model, kin, dyn, Vector6<double>::Zero(), task, Vector6<double>::Zero()).norm();
+    const double i = inverse(arm.model, kin, dyn, Vector6<double>::Zero(), task, Vector6<double>::Zero()).norm();
+    if (eps == 0.5) { away_bounded = b; away_inverse = i; }
+    if (eps == 1e-6) { near_bounded = b; near_inverse = i; }
+    std::printf("eps %.0e: |det G| %.2e  |um| bounded %.3e  inverse %.3e\n", eps, bounded.determinant_magnitude(), b, i);
+  }
+  EXPECT_NEAR(away_bounded, away_inverse, 1e-12 * away_inverse);  // k = 1/det below the bound
+  EXPECT_GT(near_inverse, 1e3 * away_inverse);                    // the plain inverse blows up
+  EXPECT_LT(near_bounded, 10 * away_bounded);                     // the bounded form does not
+}
+
+TEST(ResolvedMotionRate, ReachesATargetPoseFloatingAndFixedBase) {
+  const auto arm = nps_arm();
+  for (bool floating : {true, false}) {
+    ResolvedMotionRateOptions<double, 4> o;
+    o.body = 4;
+    o.point = arm.end_effector.p;
+    o.floating_base = floating;
+    o.task_rows << 0, 0, 1, 1, 1, 0;  // planar: yaw, x, y
+    o.damping = 1e-4;
+    o.max_rate = Eigen::Vector4d::Constant(0.5);
+    ResolvedMotionRate<double, 4> rmrc(arm.model, o);
+    FreeFloating<4> plant{arm.model};
+    FreeFloating<4>::State x{Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(0.3, 0.6, 0.5, -0.4)};
+    const Eigen::Vector3d target(1.6, 0.9, 0.0);
+    const double target_yaw = 0.4, gain = 1.0;
+    const auto controller = [&](const KinematicsData<double, 4>& kin, DynamicsData<double, 4>& dyn, double) {
+      const Eigen::Vector3d p = kin.r[4] + kin.R[4] * o.point;
+      const double yaw = rotation_vector(kin.R[4] * arm.end_effector.R).z();
+      Vector6<double> t = Vector6<double>::Zero();
+      t(2) = gain * (target_yaw - yaw);
+      t.tail<3>() = gain * (target - p);
+      return Eigen::Vector4d(rmrc(arm.model, kin, dyn, t, plant.momentum));
+    };
+    // fixed base: the base does not move (integrate the arm alone)
+    if (!floating) plant.momentum.setConstant(std::numeric_limits<double>::quiet_NaN());
+    const double h = 0.01;
+    for (int k = 0; k < 1500; ++k) {
+      if (floating) {
+        x = plant.step(x, k * h, h, controller);
+      } else {
+        update_kinematics(arm.model, plant.kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), x.qm,
+                          Vector6<double>::Zero(), Eigen::Vector4d::Zero());
+        x.qm += h * controller(plant.kin, plant.dyn, 0);
+      }
+    }
+    update_kinematics(arm.model, plant.kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(),
+                      Eigen::Vector4d::Zero());
+    const Eigen::Vector3d p = plant.kin.r[4] + plant.kin.R[4] * o.point;
+    const double yaw = rotation_vector(plant.kin.R[4] * arm.end_effector.R).z();
+    // exponential convergence at rate `gain` for 15 s: e^-15 ~ 3e-7 of the initial error (~1 m)
+    EXPECT_LT((p - target).norm(), 1e-5) << (floating ? "floating" : "fixed");
+    EXPECT_NEAR(yaw, target_yaw, 1e-5) << (floating ? "floating" : "fixed");
+    if (floating) {
+      EXPECT_GT(x.r0.norm(), 1e-3);  // the base moved in reaction
+    }
+  }
+}
+
+}  // namespace
+}  // namespace spart::test
