@@ -119,8 +119,25 @@ struct Controllers {
   spart::ResolvedMotionRate<Scalar, N, NB> rmrc;
   spart::ReactionManeuver<Scalar, N, NB> drm;
   spart::FloatingBaseJacobian<Scalar, N, NB> map;
+  spart::TransposeJacobian<Scalar, N, NB> transpose;
+  spart::ComputedTorque<Scalar, N, NB> computed;
   explicit Controllers(const Model& model)
-      : rmrc(model, rmrc_options(model)), drm(model, drm_options(model)), map(model) {}
+      : rmrc(model, rmrc_options(model)), drm(model, drm_options(model)), map(model),
+        transpose(model, transpose_options(model)), computed(model, computed_options(model)) {}
+  static spart::TransposeJacobianOptions<Scalar> transpose_options(const Model& model) {
+    spart::TransposeJacobianOptions<Scalar> o;
+    o.body = model.num_links();
+    o.stiffness.setConstant(Scalar(10));
+    o.damping.setConstant(Scalar(5));
+    o.joint_damping = Scalar(1);
+    return o;
+  }
+  static spart::ComputedTorqueOptions<Scalar, N> computed_options(const Model& model) {
+    spart::ComputedTorqueOptions<Scalar, N> o;
+    o.stiffness = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(25));
+    o.damping = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(10));
+    return o;
+  }
   static spart::ResolvedMotionRateOptions<Scalar, N> rmrc_options(const Model& model) {
     spart::ResolvedMotionRateOptions<Scalar, N> o;
     o.body = model.num_links();
@@ -178,6 +195,10 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = controllers.rmrc(model, kin, dyn, twist, zero6).allFinite() && ok;
   ok = controllers.drm(model, kin, dyn, zero6, twist, zero6).allFinite() && ok;
   ok = controllers.map.update(model, kin, dyn, nb, kin.r[static_cast<std::size_t>(nb)]) && ok;
+  ok = controllers.transpose(model, kin, dyn, R0, r0, twist).allFinite() && ok;
+  ok = controllers.computed(model, kin, dyn, qm, um, umdot, qm, wF0, wFm) && ok;
+  controllers.computed.base_reaction(model, kin, dyn, zero6, qm, um, umdot, qm, wF0, wFm);
+  ok = controllers.computed.base_force().allFinite() && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

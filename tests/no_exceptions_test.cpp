@@ -74,6 +74,22 @@ int main() {
   if (!drm.valid() || !drm(arm.model, d, dyn, spart::Vector6<double>::Zero(), target, spart::Vector6<double>::Zero()).allFinite())
     return 10;
   if (!rmrc(arm.model, d, dyn, target, spart::Vector6<double>::Zero()).allFinite()) return 11;
+  spart::TransposeJacobianOptions<double> tj_options;
+  tj_options.body = 4;
+  tj_options.stiffness.setConstant(10.0);
+  spart::TransposeJacobian<double, 4> tj(arm.model, tj_options);
+  if (!tj(arm.model, d, dyn, Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.5, 0.5, 0.0), spart::Vector6<double>::Zero())
+           .allFinite())
+    return 12;
+  spart::ComputedTorqueOptions<double, 4> ct_options;
+  ct_options.stiffness.setConstant(25.0);
+  ct_options.damping.setConstant(10.0);
+  spart::ComputedTorque<double, 4> ct(arm.model, ct_options);
+  const Eigen::Vector4d q_now(q1, q2, q3, q4);
+  if (!ct(arm.model, d, dyn, q_now, q_now, um, umdot, spart::Vector6<double>::Zero(), no_wrench)) return 13;
+  ct.base_reaction(arm.model, d, dyn, spart::Vector6<double>::Zero(), q_now, q_now, um, umdot,
+                   spart::Vector6<double>::Zero(), no_wrench);
+  if (!ct.base_force().allFinite()) return 14;
   std::puts("no-exceptions build OK");
   return 0;
 }

@@ -38,6 +38,14 @@ namespace detail {
 template <class T>
 using Plain = std::remove_cv_t<std::remove_reference_t<T>>;
 
+/// A default for a size-N parameter vector: `value` everywhere for a fixed N; empty for
+/// Dynamic (the user, or the constructor that knows the model, sizes it).
+template <class Scalar, int N>
+Eigen::Matrix<Scalar, N, 1> default_vector(Scalar value) {
+  if constexpr (N == Dynamic) return Eigen::Matrix<Scalar, N, 1>();
+  else return Eigen::Matrix<Scalar, N, 1>::Constant(value);
+}
+
 template <class T, int Size>
 void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));

@@ -3,9 +3,11 @@
 
 #include "spart/attitude.hpp"
 #include "spart/config.hpp"
+#include "spart/control/computed_torque.hpp"
 #include "spart/control/floating_base_jacobian.hpp"
 #include "spart/control/reaction_maneuver.hpp"
 #include "spart/control/resolved_motion_rate.hpp"
+#include "spart/control/transpose_jacobian.hpp"
 #include "spart/dynamics/composite_inertia.hpp"
 #include "spart/dynamics/convective_inertia.hpp"
 #include "spart/dynamics/dynamics_data.hpp"

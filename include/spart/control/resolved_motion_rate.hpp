@@ -24,13 +24,7 @@ struct ResolvedMotionRateOptions {
   Scalar damping = Scalar(1e-3);
   /// Joint-rate limits (> 0); the whole solution is scaled down so none is exceeded. Default:
   /// none (infinite; a Dynamic vector left empty means the same).
-  VectorN<Scalar, N> max_rate = no_limits();
-
- private:
-  static VectorN<Scalar, N> no_limits() {
-    if constexpr (N == Dynamic) return VectorN<Scalar, N>();
-    else return VectorN<Scalar, N>::Constant(std::numeric_limits<Scalar>::infinity());
-  }
+  VectorN<Scalar, N> max_rate = detail::default_vector<Scalar, N>(std::numeric_limits<Scalar>::infinity());
 };
 
 /// um = A^T (A A^T + lambda^2 1)^-1 (S t_des - S J0 H0^-1 M') with A = S J* (floating) or
