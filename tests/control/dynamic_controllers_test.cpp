@@ -145,9 +145,10 @@ TEST(ComputedTorque, BaseReactionCompensationHoldsTheBase) {
     joint_error = std::max(joint_error, (x.qm - ref.q((k + 1) * h)).cwiseAbs().maxCoeff());
     max_force = std::max(max_force, control.base_force().norm());
   }
-  // The base force cancels the arm's reaction exactly: the base does not move (RK4 and
-  // round-off only, measured 4e-17), while the force needed is far from zero (peak 12 N).
-  EXPECT_LT(base_motion, 1e-9);
+  // The base force cancels the arm's reaction exactly: the base does not move (its
+  // accelerations are zero up to round-off; measured 4e-17), while the force needed is far from
+  // zero (peak 12 N). Bound 1e-12: any uncancelled term moves the base by 1e-3 or more.
+  EXPECT_LT(base_motion, 1e-12);
   EXPECT_LT(joint_error, 1e-7);
   EXPECT_GT(max_force, 1.0);
   std::printf("base reaction compensation: base motion %.2e, joint error %.2e, peak |tau0| %.1f\n", base_motion,
