@@ -70,6 +70,16 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
+/// The NPS arm's desired-reaction maneuver: base yaw rate and end-effector yaw, x, y imposed.
+ReactionManeuverOptions<double> nps_drm_options(const DhModel<double, 4, 4>& arm) {
+  ReactionManeuverOptions<double> o;
+  o.body = 4;
+  o.point = arm.end_effector.p;
+  o.base_rows << 0, 0, 1, 0, 0, 0;
+  o.task_rows << 0, 0, 1, 1, 1, 0;
+  return o;
+}
+
 TEST(ZeroReactionManeuver, BaseAttitudeStaysFixedWhileTheEndEffectorMoves) {
   // 6-joint arm: base angular velocity (3 rows) and end-effector velocity (3 rows) imposed.
   std::mt19937 rng(11);
@@ -116,11 +126,7 @@ TEST(ZeroReactionManeuver, BaseAttitudeStaysFixedWhileTheEndEffectorMoves) {
 TEST(DesiredReactionManeuver, BaseTurnsAtTheCommandedRateWhileTheEndEffectorHolds) {
   // NPS arm (planar, 4 joints): base yaw rate imposed, end-effector x, y and yaw held.
   const auto arm = nps_arm();
-  ReactionManeuverOptions<double> o;
-  o.body = 4;
-  o.point = arm.end_effector.p;
-  o.base_rows << 0, 0, 1, 0, 0, 0;
-  o.task_rows << 0, 0, 1, 1, 1, 0;
+  ReactionManeuverOptions<double> o = nps_drm_options(arm);
   ReactionManeuver<double, 4> drm(arm.model, o);
   ASSERT_TRUE(drm.valid());
   FreeFloating<4> plant{arm.model};
@@ -157,11 +163,7 @@ TEST(DesiredReactionManeuver, BoundedAdjugateStaysFiniteThroughASingularity) {
   // NPS arm stretched out (q2 = q3 = q4 -> 0): the end effector cannot move along the arm, G is
   // singular. The plain inverse (unbounded k) grows like 1/eps; the bounded form does not.
   const auto arm = nps_arm();
-  ReactionManeuverOptions<double> o;
-  o.body = 4;
-  o.point = arm.end_effector.p;
-  o.base_rows << 0, 0, 1, 0, 0, 0;
-  o.task_rows << 0, 0, 1, 1, 1, 0;
+  ReactionManeuverOptions<double> o = nps_drm_options(arm);
   o.max_gain = 5e3;  // above 1/|det G| ~ 4e3 in the working region (det G carries G's units)
   ReactionManeuverOptions<double> plain = o;
   plain.max_gain = std::numeric_limits<double>::infinity();

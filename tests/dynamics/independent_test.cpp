@@ -111,6 +111,12 @@ TEST(DynamicsRoutes, RecursiveInertiaEqualsNtMN) {
     EXPECT_TRUE(H0m == H.topRightCorner(6, nq)) << c.label;
     EXPECT_TRUE(Hm == H.bottomRightCorner(nq, nq)) << c.label;
     EXPECT_TRUE(H == H.transpose()) << c.label;
+    // the O(n) base rows (one shift per column instead of a walk) give the same blocks
+    Matrix6<double> B0 = Matrix6<double>::Zero();
+    Eigen::MatrixXd B0m;
+    generalized_inertia_base_rows(c.model, kin, dyn, B0, B0m);
+    EXPECT_TRUE((B0 == H0)) << c.label;
+    SPART_EXPECT_NEAR_REL(B0m, H0m, kExactRel, c.label + " base rows");
   }
 }
 

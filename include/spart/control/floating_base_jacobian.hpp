@@ -28,7 +28,7 @@ class FloatingBaseJacobian {
   /// Returns false when H0 is not positive definite (then the results are unreliable).
   bool update(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
               DynamicsData<Scalar, N, NB>& dyn, int body, const Vector3<Scalar>& point) noexcept {
-    generalized_inertia(model, kin, dyn, H0_, H0m_, Hm_);
+    generalized_inertia_base_rows(model, kin, dyn, H0_, H0m_);  // O(n): Hm is not needed
     jacobian(model, kin, body, point, J0_, Jm_);
     H0_llt_.compute(H0_);
     H0inv_H0m_ = H0m_;
@@ -72,7 +72,6 @@ class FloatingBaseJacobian {
     H0_.setZero();
     J0_.setZero();
     H0m_.setZero(6, nq);
-    Hm_.setZero(nq, nq);
     Jm_.setZero(6, nq);
     H0inv_H0m_.setZero(6, nq);
     J_star_.setZero(6, nq);
@@ -81,7 +80,6 @@ class FloatingBaseJacobian {
 
   Matrix6<Scalar> H0_, J0_;
   Matrix6N<Scalar, N> H0m_, Jm_, H0inv_H0m_, J_star_;
-  Eigen::Matrix<Scalar, N, N> Hm_;
   Eigen::LLT<Matrix6<Scalar>> H0_llt_;
 };
 

@@ -46,6 +46,27 @@ void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData
   }
 }
 
+/// Only the base rows of H, [H0 H0m], in O(n) (what the momentum map M' = H0 u0 + H0m um of the
+/// floating-base controllers needs): a wrench shifted body by body to the base equals the wrench
+/// shifted once, so H0m(:, j) = P0^T (M~_j p_j shifted from r_j to r0) needs no walk.
+/// Fills dyn.composite and dyn.motion. Needs forward_kinematics and link_inertias.
+template <class Scalar, int N, int NB, class D0, class D0m>
+void generalized_inertia_base_rows(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                   DynamicsData<Scalar, N, NB>& dyn, D0&& H0, D0m&& H0m) noexcept {
+  if constexpr (detail::Plain<D0m>::ColsAtCompileTime == Dynamic) H0m.derived().resize(6, model.num_coordinates());
+  composite_inertias(model, kin, dyn);
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  H0 = base_inertia(R0, dyn.composite[0]);
+  for (int j = 1; j < model.num_bodies(); ++j) {
+    const auto kj = static_cast<std::size_t>(j);
+    const int cj = model.bodies[kj].coordinate;
+    if (cj < 0) continue;
+    const Vector6<Scalar> F = shift_wrench(dyn.composite[kj].apply(dyn.motion[kj]), kin.r[kj] - kin.r[0]);
+    H0m.col(cj).template head<3>().noalias() = R0.transpose() * F.template head<3>();
+    H0m.col(cj).template tail<3>() = F.template tail<3>();
+  }
+}
+
 /// The full symmetric (6 + n) x (6 + n) H (a Dynamic output is resized if needed).
 template <class Scalar, int N, int NB, class Derived>
 void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
