@@ -24,6 +24,7 @@ add_executable(spart_tests
   dynamics/singular_test.cpp
   control/controllers_test.cpp
   control/dynamic_controllers_test.cpp
+  simulation/rk4_test.cpp
   io/robot_json_test.cpp)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)

@@ -177,6 +177,13 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   u0 << Scalar(0.1), Scalar(0.2), Scalar(0.3), Scalar(0.4), Scalar(0.5), Scalar(0.6);
 
   Controllers<Model> controllers(model);
+  spart::FloatingBasePlant<Scalar, N, NB> plant(model);
+  typename spart::FloatingBasePlant<Scalar, N, NB>::State x(nq);
+  typename spart::FloatingBasePlant<Scalar, N, NB>::Forces forces(model);
+  x.joint_positions = qm;
+  x.joint_rates = um;
+  x.base_velocity = u0;
+  forces.joints.setConstant(Scalar(0.5));
 
   NoAllocation guard;
   spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
@@ -199,6 +206,11 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = controllers.computed(model, kin, dyn, qm, um, umdot, qm, wF0, wFm) && ok;
   controllers.computed.base_reaction(model, kin, dyn, zero6, qm, um, umdot, qm, wF0, wFm);
   ok = controllers.computed.base_force().allFinite() && ok;
+  // simulation: a held-force step and one with forces recomputed at every stage
+  ok = plant.step(model, x, Scalar(0.001), forces) && ok;
+  ok = plant.step(model, x, Scalar(0), Scalar(0.001), forces,
+                  [](auto&, auto&, const auto& s, Scalar, auto& f) { f.joints = -s.joint_rates; }) && ok;
+  ok = x.joint_positions.allFinite() && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

@@ -28,5 +28,7 @@
 #include "spart/model/model.hpp"
 #include "spart/model/nps_arm.hpp"
 #include "spart/model/validate.hpp"
+#include "spart/simulation/floating_base_plant.hpp"
+#include "spart/simulation/rk4.hpp"
 #include "spart/spatial.hpp"
 #include "spart/version.hpp"

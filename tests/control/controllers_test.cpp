@@ -1,6 +1,6 @@
 // Velocity-level controllers in closed loop with the free-floating kinematics: the joint rates
 // the controller commands are applied exactly, and the base moves as momentum conservation
-// dictates, u0 = H0^-1 (M' - H0m um). Integrated by RK4 (attitude as a unit quaternion).
+// dictates, u0 = H0^-1 (M' - H0m um). Integrated by the library's RungeKutta4 (attitude as a unit quaternion).
 #include "../support/random_models.hpp"
 
 #include <Eigen/Geometry>
@@ -12,19 +12,14 @@
 namespace spart::test {
 namespace {
 
+/// The kinematic free-floating plant: joint rates imposed by the controller, the base moving as
+/// momentum conservation dictates; integrated by the library's RungeKutta4 (velocities are not
+/// state here, so the accelerations stay zero).
 template <int N>
 struct FreeFloating {
   using Vq = VectorN<double, N>;
-  struct State {
-    Eigen::Quaterniond q0;
-    Eigen::Vector3d r0;
-    Vq qm;
-  };
-  struct Rate {
-    Eigen::Vector4d dq0;
-    Eigen::Vector3d dr0;
-    Vq dqm;
-  };
+  using State = FloatingBaseState<double, N>;
+  using Rate = FloatingBaseRate<double, N>;
   /// Controller: joint rates for the current kinematics at time t (it may use dyn).
   using Controller = std::function<Vq(const KinematicsData<double, N>&, DynamicsData<double, N>&, double)>;
 
@@ -33,35 +28,29 @@ struct FreeFloating {
   KinematicsData<double, N> kin{model};
   DynamicsData<double, N> dyn{model};
   FloatingBaseJacobian<double, N> map{model};
+  RungeKutta4<double, N> rk4{};
   Vector6<double> last_u0 = Vector6<double>::Zero();  // base velocity of the last rate() call
 
-  Vector6<double> base_velocity(const State& x, const Vq& um) {
-    update_kinematics(model, kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(), Vq::Zero());
-    map.update(model, kin, dyn, 0, kin.r[0]);
-    return map.base_velocity(momentum, um);
+  static State start(const Eigen::Quaterniond& q0, const Vq& qm) {
+    State x;
+    x.base_attitude = q0;
+    x.joint_positions = qm;
+    return x;
   }
   Rate rate(const State& x, double t, const Controller& c) {
-    update_kinematics(model, kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(), Vq::Zero());
-    const Vq um = c(kin, dyn, t);
-    const Vector6<double> u0 = base_velocity(x, um);
-    last_u0 = u0;
-    const Eigen::Quaterniond w(0.0, u0(0), u0(1), u0(2));
-    return {0.5 * (x.q0 * w).coeffs(), u0.tail<3>(), um};
-  }
-  static State advance(const State& x, const Rate& r, double h) {
-    State y;
-    y.q0.coeffs() = x.q0.coeffs() + h * r.dq0;
-    y.q0.normalize();
-    y.r0 = x.r0 + h * r.dr0;
-    y.qm = x.qm + h * r.dqm;
-    return y;
+    update_kinematics(model, kin, x.base_rotation(), x.base_position, x.joint_positions, Vector6<double>::Zero(),
+                      Vq::Zero());
+    Rate r;
+    r.joint_rates = c(kin, dyn, t);
+    map.update(model, kin, dyn, 0, kin.r[0]);
+    r.base_velocity = map.base_velocity(momentum, r.joint_rates);
+    last_u0 = r.base_velocity;
+    return r;
   }
   State step(const State& x, double t, double h, const Controller& c) {
-    const Rate k1 = rate(x, t, c), k2 = rate(advance(x, k1, h / 2), t + h / 2, c);
-    const Rate k3 = rate(advance(x, k2, h / 2), t + h / 2, c), k4 = rate(advance(x, k3, h), t + h, c);
-    Rate s{(k1.dq0 + 2 * k2.dq0 + 2 * k3.dq0 + k4.dq0) / 6, (k1.dr0 + 2 * k2.dr0 + 2 * k3.dr0 + k4.dr0) / 6,
-           (k1.dqm + 2 * k2.dqm + 2 * k3.dqm + k4.dqm) / 6};
-    return advance(x, s, h);
+    State y = x;
+    rk4.step(y, t, h, [&](const State& s, double ts, Rate& r) { r = rate(s, ts, c); });
+    return y;
   }
 };
 
@@ -94,22 +83,21 @@ TEST(ZeroReactionManeuver, BaseAttitudeStaysFixedWhileTheEndEffectorMoves) {
   ReactionManeuver<double, 6> zrm(model, o);
   ASSERT_TRUE(zrm.valid());
   FreeFloating<6> plant{model};
-  FreeFloating<6>::State x{Eigen::Quaterniond(random_rotation(rng)), Eigen::Vector3d::Zero(),
-                           VectorN<double, 6>::Constant(0.4)};
+  auto x = FreeFloating<6>::start(Eigen::Quaterniond(random_rotation(rng)), VectorN<double, 6>::Constant(0.4));
   const Eigen::Vector3d velocity(0.02, -0.01, 0.015);  // end-effector, m/s
   Vector6<double> task = Vector6<double>::Zero();
   task.tail<3>() = velocity;
   const auto controller = [&](const KinematicsData<double, 6>& kin, DynamicsData<double, 6>& dyn, double) {
     return VectorN<double, 6>(zrm(model, kin, dyn, Vector6<double>::Zero(), task, plant.momentum));
   };
-  const Eigen::Matrix3d R_start = x.q0.toRotationMatrix();
+  const Eigen::Matrix3d R_start = x.base_rotation();
   plant.rate(x, 0, controller);
   const Eigen::Vector3d p_start = plant.kin.r[6] + plant.kin.R[6] * o.point;
   const double h = 0.01, T = 2.0;
   double drift = 0;
   for (int k = 0; k < static_cast<int>(T / h); ++k) {
     x = plant.step(x, k * h, h, controller);
-    drift = std::max(drift, rotation_vector(x.q0.toRotationMatrix() * R_start.transpose()).norm());
+    drift = std::max(drift, rotation_vector(x.base_rotation() * R_start.transpose()).norm());
   }
   plant.rate(x, T, controller);
   const Eigen::Vector3d p_end = plant.kin.r[6] + plant.kin.R[6] * o.point;
@@ -117,7 +105,7 @@ TEST(ZeroReactionManeuver, BaseAttitudeStaysFixedWhileTheEndEffectorMoves) {
   // (so the test is not trivial), and the base did not turn. Measured: drift 4e-18 rad,
   // end-effector error 3e-13 m.
   EXPECT_LT((p_end - p_start - T * velocity).norm(), 1e-8);
-  EXPECT_GT((x.qm - VectorN<double, 6>::Constant(0.4)).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_GT((x.joint_positions - VectorN<double, 6>::Constant(0.4)).cwiseAbs().maxCoeff(), 0.01);
   EXPECT_LT(drift, 1e-6);
   std::printf("ZRM: base attitude drift %.2e rad, end-effector error %.2e m\n", drift,
               (p_end - p_start - T * velocity).norm());
@@ -131,7 +119,7 @@ TEST(DesiredReactionManeuver, BaseTurnsAtTheCommandedRateWhileTheEndEffectorHold
   ASSERT_TRUE(drm.valid());
   FreeFloating<4> plant{arm.model};
   // a start from which the 2 s maneuver stays clear of singular G (|det G| >= 2e-2 on the way)
-  FreeFloating<4>::State x{Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(0.2, 1.0, 1.2, 0.8)};
+  auto x = FreeFloating<4>::start(Eigen::Quaterniond::Identity(), Eigen::Vector4d(0.2, 1.0, 1.2, 0.8));
   Vector6<double> base = Vector6<double>::Zero();
   base(2) = 0.01;  // rad/s about the base z axis
   const auto controller = [&](const KinematicsData<double, 4>& kin, DynamicsData<double, 4>& dyn, double) {
@@ -148,7 +136,7 @@ TEST(DesiredReactionManeuver, BaseTurnsAtTheCommandedRateWhileTheEndEffectorHold
   }
   plant.rate(x, 2.0, controller);
   const Eigen::Vector3d p_end = plant.kin.r[4] + plant.kin.R[4] * o.point;
-  const double yaw = rotation_vector(x.q0.toRotationMatrix()).z();
+  const double yaw = rotation_vector(x.base_rotation()).z();
   // the base yaw rate is imposed exactly (round-off); over 2 s the base turned 0.02 rad (RK4
   // error ~1e-10) while the end effector stayed put. Measured: rate error 2e-17 rad/s, yaw exact
   // to 1e-10, end effector 2e-15 m.
@@ -199,7 +187,7 @@ TEST(ResolvedMotionRate, ReachesATargetPoseFloatingAndFixedBase) {
     o.max_rate = Eigen::Vector4d::Constant(0.5);
     ResolvedMotionRate<double, 4> rmrc(arm.model, o);
     FreeFloating<4> plant{arm.model};
-    FreeFloating<4>::State x{Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(0.3, 0.6, 0.5, -0.4)};
+    auto x = FreeFloating<4>::start(Eigen::Quaterniond::Identity(), Eigen::Vector4d(0.3, 0.6, 0.5, -0.4));
     const Eigen::Vector3d target(1.6, 0.9, 0.0);
     const double target_yaw = 0.4, gain = 1.0;
     const auto controller = [&](const KinematicsData<double, 4>& kin, DynamicsData<double, 4>& dyn, double) {
@@ -217,12 +205,12 @@ TEST(ResolvedMotionRate, ReachesATargetPoseFloatingAndFixedBase) {
       if (floating) {
         x = plant.step(x, k * h, h, controller);
       } else {
-        update_kinematics(arm.model, plant.kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), x.qm,
+        update_kinematics(arm.model, plant.kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), x.joint_positions,
                           Vector6<double>::Zero(), Eigen::Vector4d::Zero());
-        x.qm += h * controller(plant.kin, plant.dyn, 0);
+        x.joint_positions += h * controller(plant.kin, plant.dyn, 0);
       }
     }
-    update_kinematics(arm.model, plant.kin, x.q0.toRotationMatrix(), x.r0, x.qm, Vector6<double>::Zero(),
+    update_kinematics(arm.model, plant.kin, x.base_rotation(), x.base_position, x.joint_positions, Vector6<double>::Zero(),
                       Eigen::Vector4d::Zero());
     const Eigen::Vector3d p = plant.kin.r[4] + plant.kin.R[4] * o.point;
     const double yaw = rotation_vector(plant.kin.R[4] * arm.end_effector.R).z();
@@ -230,7 +218,7 @@ TEST(ResolvedMotionRate, ReachesATargetPoseFloatingAndFixedBase) {
     EXPECT_LT((p - target).norm(), 1e-5) << (floating ? "floating" : "fixed");
     EXPECT_NEAR(yaw, target_yaw, 1e-5) << (floating ? "floating" : "fixed");
     if (floating) {
-      EXPECT_GT(x.r0.norm(), 1e-3);  // the base moved in reaction
+      EXPECT_GT(x.base_position.norm(), 1e-3);  // the base moved in reaction
     }
   }
 }
