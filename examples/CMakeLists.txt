@@ -1,2 +1,11 @@
 add_executable(spart-nps-arm-kinematics nps_arm_kinematics.cpp)
 target_link_libraries(spart-nps-arm-kinematics PRIVATE spart::spart spart_warnings)
+
+# The NPS floating-simulator plant loop (the main job): a small library the test reuses, and
+# the command-line program around it (CLI11, a Debian package: libcli11-dev).
+find_package(CLI11 2 REQUIRED CONFIG)
+add_library(spart_nps_fss STATIC nps_fss/maneuver.cpp)
+target_include_directories(spart_nps_fss PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/nps_fss)
+target_link_libraries(spart_nps_fss PUBLIC spart::spart PRIVATE spart_warnings)
+add_executable(spart-nps-fss nps_fss/main.cpp)
+target_link_libraries(spart-nps-fss PRIVATE spart_nps_fss CLI11::CLI11 spart_warnings)

@@ -49,3 +49,16 @@ add_test(NAME spart_package_consumer
     -DCXX=${CMAKE_CXX_COMPILER}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+
+# The main job (examples/nps_fss): its default maneuver keeps its stated bounds, and the
+# program runs, writes its log and refuses bad options.
+if(TARGET spart_nps_fss)
+  add_executable(spart_nps_fss_test examples/nps_fss_test.cpp)
+  target_link_libraries(spart_nps_fss_test PRIVATE spart_nps_fss spart_warnings GTest::gtest_main)
+  gtest_discover_tests(spart_nps_fss_test DISCOVERY_TIMEOUT 60)
+  add_test(NAME spart_nps_fss_program
+    COMMAND spart-nps-fss --duration 3 --path-time 2 -o ${CMAKE_CURRENT_BINARY_DIR}/nps_fss_test.csv)
+  set_tests_properties(spart_nps_fss_program PROPERTIES FAIL_REGULAR_EXPRESSION "VIOLATED;nan")
+  add_test(NAME spart_nps_fss_program_rejects_bad_rates COMMAND spart-nps-fss --control-rate 300 -o "")
+  set_tests_properties(spart_nps_fss_program_rejects_bad_rates PROPERTIES PASS_REGULAR_EXPRESSION "whole multiple")
+endif()
