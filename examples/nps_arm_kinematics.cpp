@@ -1,5 +1,5 @@
-// Kinematics of the NPS floating-simulator arm (SPART paper Table 2) at a few poses,
-// printed as a table: the job `scripts/demo` runs until the plant loop exists.
+// Kinematics of the NPS floating-simulator arm (SPART paper Table 2) at a few poses, printed
+// as a table: a first tutorial (the plant loop of the same arm is examples/nps_fss/).
 #include <spart/spart.hpp>
 
 #include <cstdio>

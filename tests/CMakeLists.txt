@@ -29,6 +29,28 @@ add_executable(spart_tests
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 
+# The docs' code blocks compile and run: each is copied from the Markdown at configure time.
+function(spart_doc_snippet markdown output)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${markdown})
+  file(READ ${markdown} text)
+  string(FIND "${text}" "```cpp\n" begin)
+  if(begin EQUAL -1)
+    message(FATAL_ERROR "${markdown} has no cpp code block")
+  endif()
+  math(EXPR begin "${begin} + 7")
+  string(SUBSTRING "${text}" ${begin} -1 rest)
+  string(FIND "${rest}" "```" end)
+  string(SUBSTRING "${rest}" 0 ${end} code)
+  file(WRITE ${output} "${code}")
+endfunction()
+set(SPART_SNIPPET_DIR ${CMAKE_CURRENT_BINARY_DIR}/snippets)
+spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/control.md ${SPART_SNIPPET_DIR}/control_md_snippet.inc)
+spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/simulation.md ${SPART_SNIPPET_DIR}/simulation_md_snippet.inc)
+add_executable(spart_doc_snippets_test doc_snippets_test.cpp)
+target_include_directories(spart_doc_snippets_test PRIVATE ${SPART_SNIPPET_DIR})
+target_link_libraries(spart_doc_snippets_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+gtest_discover_tests(spart_doc_snippets_test DISCOVERY_TIMEOUT 60)
+
 # No heap allocation in any kinematics call: its own executable, because it replaces the
 # global operator new and routes Eigen's assertions (EIGEN_RUNTIME_NO_MALLOC) to a counter.
 add_executable(spart_no_allocation_test no_allocation_test.cpp)

@@ -71,7 +71,9 @@ void print_summary(const spart::nps_fss::Options& o, const spart::nps_fss::Summa
               s.control_step.p99, s.control_step.max);
   std::printf("                  plant step   median %.2f  p99 %.2f  max %.2f\n", s.plant_step.median, s.plant_step.p99,
               s.plant_step.max);
-  if (o.realtime) std::printf("  deadlines       %ld of %ld plant steps missed\n", s.deadline_misses, s.plant_steps);
+  if (o.realtime)
+    std::printf("  deadlines       %ld of %ld plant steps missed (latest by %.0f us)\n", s.deadline_misses,
+                s.plant_steps, s.worst_lateness);
 }
 
 }  // namespace

@@ -247,8 +247,13 @@ Summary run(const Options& o, const std::function<void(const Sample&)>& log) {
     if (o.realtime) {
       const auto deadline = wall_start + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(double(k + 1) * h));
-      if (Clock::now() > deadline) ++sum.deadline_misses;
-      else std::this_thread::sleep_until(deadline);
+      const auto now = Clock::now();
+      if (now > deadline) {  // late: count it and go on at once (the loop catches up)
+        ++sum.deadline_misses;
+        sum.worst_lateness = std::max(sum.worst_lateness, micros(now - deadline));
+      } else {
+        std::this_thread::sleep_until(deadline);
+      }
     }
     // figures of the summary, at every plant step
     const double t_next = double(k + 1) * h;

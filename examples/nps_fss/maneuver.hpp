@@ -80,6 +80,7 @@ struct Summary {
   double peak_torque = 0;         ///< N m
   Timing control_step, plant_step;
   long deadline_misses = 0;       ///< realtime: plant steps that finished after their wall-clock deadline
+  double worst_lateness = 0;      ///< realtime: the latest one finished this long after its deadline (us)
 };
 
 /// Runs the maneuver; log (optional) gets a Sample at every control step and at the end.
