@@ -3,9 +3,16 @@ target_link_libraries(spart-nps-arm-kinematics PRIVATE spart::spart spart_warnin
 
 # The NPS floating-simulator plant loop (the main job): a small library the test reuses, and
 # the command-line program around it (CLI11, a Debian package: libcli11-dev).
-find_package(CLI11 2 REQUIRED CONFIG)
 add_library(spart_nps_fss STATIC nps_fss/maneuver.cpp)
 target_include_directories(spart_nps_fss PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/nps_fss)
 target_link_libraries(spart_nps_fss PUBLIC spart::spart PRIVATE spart_warnings)
-add_executable(spart-nps-fss nps_fss/main.cpp)
-target_link_libraries(spart-nps-fss PRIVATE spart_nps_fss CLI11::CLI11 spart_warnings)
+# Its 10^4-step loop runs at -O1 in Debug builds, so the sanitized test suite stays quick
+# (asserts and sanitizers stay on; -O0 makes the Eigen code ~20x slower).
+target_compile_options(spart_nps_fss PRIVATE $<$<CONFIG:Debug>:-O1>)
+find_package(CLI11 2 CONFIG)
+if(CLI11_FOUND)
+  add_executable(spart-nps-fss nps_fss/main.cpp)
+  target_link_libraries(spart-nps-fss PRIVATE spart_nps_fss CLI11::CLI11 spart_warnings)
+else()
+  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss is not built")
+endif()

@@ -40,8 +40,17 @@ function(spart_doc_snippet markdown output)
   math(EXPR begin "${begin} + 7")
   string(SUBSTRING "${text}" ${begin} -1 rest)
   string(FIND "${rest}" "```" end)
+  if(end EQUAL -1)
+    message(FATAL_ERROR "${markdown}: the cpp code block is not closed")
+  endif()
+  string(SUBSTRING "${rest}" ${end} -1 after)
+  string(FIND "${after}" "```cpp" another)
+  if(NOT another EQUAL -1)
+    message(FATAL_ERROR "${markdown} has a second cpp code block: test it too (tests/doc_snippets_test.cpp)")
+  endif()
   string(SUBSTRING "${rest}" 0 ${end} code)
-  file(WRITE ${output} "${code}")
+  file(WRITE ${output}.new "${code}")
+  configure_file(${output}.new ${output} COPYONLY)  # touched only when the code changed
 endfunction()
 set(SPART_SNIPPET_DIR ${CMAKE_CURRENT_BINARY_DIR}/snippets)
 spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/control.md ${SPART_SNIPPET_DIR}/control_md_snippet.inc)
@@ -73,14 +82,24 @@ add_test(NAME spart_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
 # The main job (examples/nps_fss): its default maneuver keeps its stated bounds, and the
-# program runs, writes its log and refuses bad options.
+# program runs, writes its log and refuses bad options with exit status 2.
 if(TARGET spart_nps_fss)
   add_executable(spart_nps_fss_test examples/nps_fss_test.cpp)
   target_link_libraries(spart_nps_fss_test PRIVATE spart_nps_fss spart_warnings GTest::gtest_main)
   gtest_discover_tests(spart_nps_fss_test DISCOVERY_TIMEOUT 60)
+endif()
+if(TARGET spart-nps-fss)
+  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
   add_test(NAME spart_nps_fss_program
-    COMMAND spart-nps-fss --duration 3 --path-time 2 -o ${CMAKE_CURRENT_BINARY_DIR}/nps_fss_test.csv)
-  set_tests_properties(spart_nps_fss_program PROPERTIES FAIL_REGULAR_EXPRESSION "VIOLATED;nan")
-  add_test(NAME spart_nps_fss_program_rejects_bad_rates COMMAND spart-nps-fss --control-rate 300 -o "")
-  set_tests_properties(spart_nps_fss_program_rejects_bad_rates PROPERTIES PASS_REGULAR_EXPRESSION "whole multiple")
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=0
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_program.csv "-DARGS=--duration;3;--path-time;2"
+      "-DOUTPUT=momentum drift" -P ${expect})
+  add_test(NAME spart_nps_fss_program_rejects_bad_rates
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=2
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_rejected.csv "-DARGS=--control-rate;300"
+      "-DOUTPUT=whole multiple" -P ${expect})
+  add_test(NAME spart_nps_fss_program_rejects_bad_command_line
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=2
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_rejected.csv "-DARGS=--no-such-option"
+      "-DOUTPUT=no-such-option" -P ${expect})
 endif()

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -58,8 +59,12 @@ void print_summary(const spart::nps_fss::Options& o, const spart::nps_fss::Summa
               s.plant_steps, o.plant_rate, s.control_steps, o.control_rate, o.realtime ? ", paced to the wall clock" : "");
   std::printf("  path error      max %.3g mm, RMS %.3g mm\n", s.path_error_max * 1e3, s.path_error_rms * 1e3);
   std::printf("  orientation     max error %.3g deg\n", s.orientation_error_max * kDeg);
-  std::printf("  base pointing   %.2f deg at start, max %.3g deg after %.1f s\n", s.pointing_error_initial * kDeg,
-              s.pointing_error_after * kDeg, s.convergence_time);
+  if (std::isnan(s.pointing_error_after))
+    std::printf("  base pointing   %.2f deg at start; n/a after convergence (the run ends before %.1f s)\n",
+                s.pointing_error_initial * kDeg, s.convergence_time);
+  else
+    std::printf("  base pointing   %.2f deg at start, max %.3g deg after %.1f s\n", s.pointing_error_initial * kDeg,
+                s.pointing_error_after * kDeg, s.convergence_time);
   std::printf("  joint limits    closest: joint %d, %.1f deg from its limit%s\n", s.joint_limit_joint,
               s.joint_limit_margin * kDeg, s.joint_limit_margin < 0 ? " (VIOLATED)" : "");
   std::printf("  momentum drift  linear %.2e kg m/s, angular %.2e kg m^2/s\n", s.linear_momentum_drift,
@@ -103,7 +108,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-gain", o.max_gain, "upper bound of k in the adjugate form (Eq. 48)")->capture_default_str();
   app.add_option("-o,--output", output, "CSV log (one row per control step; '' for none)")->capture_default_str();
   app.add_flag("--realtime", o.realtime, "pace the loop to the wall clock and count missed deadlines");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {  // --help exits 0; a bad command line exits 2
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   if (!start.empty()) o.path_start = Eigen::Vector2d(start[0], start[1]);
   o.path_end = Eigen::Vector2d(end[0], end[1]);
   o.initial_joints = Eigen::Vector4d(joints[0], joints[1], joints[2], joints[3]);

@@ -133,7 +133,11 @@ Timing timing(std::vector<double>& us) {
   Timing t;
   if (us.empty()) return t;
   std::sort(us.begin(), us.end());
-  const auto at = [&](double f) { return us[std::min(us.size() - 1, static_cast<std::size_t>(f * double(us.size())))]; };
+  // nearest rank: the smallest value with at least a fraction f of the samples at or below it
+  const auto at = [&](double f) {
+    const auto rank = static_cast<std::size_t>(std::ceil(f * double(us.size())));
+    return us[std::clamp<std::size_t>(rank, 1, us.size()) - 1];
+  };
   t.median = at(0.5);
   t.p99 = at(0.99);
   t.max = us.back();
@@ -157,6 +161,12 @@ std::string check(const Options& o) {
   if (!o.path_end.allFinite()) return "path end must be finite";
   if (o.path_start.hasNaN() && !o.path_start.array().isNaN().all()) return "give both coordinates of the path start";
   if (!o.initial_joints.allFinite()) return "initial joints must be finite";
+  const Arm arm = nps_arm();
+  for (int i = 0; i < 4; ++i) {
+    const auto& limits = arm.model.body(i + 1).limits;
+    if (o.initial_joints(i) < limits.lower || o.initial_joints(i) > limits.upper)
+      return "initial joint " + std::to_string(i + 1) + " is outside its limits";
+  }
   if (std::isinf(o.initial_base_yaw)) return "initial base yaw must be finite";
   for (double g : {o.path_gain, o.orientation_gain, o.pointing_gain, o.joint_stiffness, o.joint_damping})
     if (!std::isfinite(g) || g < 0) return "gains must be finite and not negative";
@@ -172,13 +182,6 @@ Summary run(const Options& o, const std::function<void(const Sample&)>& log) {
   }
   const Arm arm = nps_arm();
   const ArmModel& model = arm.model;
-  for (int i = 0; i < 4; ++i) {
-    const auto& limits = model.body(i + 1).limits;
-    if (o.initial_joints(i) < limits.lower || o.initial_joints(i) > limits.upper) {
-      sum.error = "initial joint " + std::to_string(i + 1) + " is outside its limits";
-      return sum;
-    }
-  }
   FloatingBasePlant<double, 4> plant(model);
   FloatingBasePlant<double, 4>::Forces forces;
   State x;
@@ -206,8 +209,19 @@ Summary run(const Options& o, const std::function<void(const Sample&)>& log) {
   plant_us.reserve(static_cast<std::size_t>(steps));
   const Sample first = observe(arm, plant.kinematics(), path, x, 0.0);
   sum.pointing_error_initial = std::abs(first.pointing_error);
-  sum.joint_limit_margin = std::numeric_limits<double>::infinity();
-  sum.min_determinant = std::numeric_limits<double>::infinity();
+  sum.pointing_error_after = sum.convergence_time < o.duration ? 0.0 : kNaN;  // NaN: never settled
+  sum.min_determinant = kNaN;  // until the first control step
+  const auto limit_margins = [&](const State& s) {
+    for (int i = 0; i < 4; ++i) {
+      const auto& limits = model.body(i + 1).limits;
+      const double margin = std::min(s.joint_positions(i) - limits.lower, limits.upper - s.joint_positions(i));
+      if (sum.joint_limit_joint == 0 || margin < sum.joint_limit_margin) {
+        sum.joint_limit_margin = margin;
+        sum.joint_limit_joint = i + 1;
+      }
+    }
+  };
+  limit_margins(x);
   double squared_error = 0;
   using Clock = std::chrono::steady_clock;
   const auto micros = [](Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); };
@@ -226,7 +240,8 @@ Summary run(const Options& o, const std::function<void(const Sample&)>& log) {
         sum.error = "controller failed at t = " + std::to_string(t) + " s";
         break;
       }
-      sum.min_determinant = std::min(sum.min_determinant, controller.determinant());
+      sum.min_determinant = std::isnan(sum.min_determinant) ? controller.determinant()
+                                                            : std::min(sum.min_determinant, controller.determinant());
       sum.peak_torque = std::max(sum.peak_torque, forces.joints.cwiseAbs().maxCoeff());
       if (log) {
         Sample s = observe(arm, plant.kinematics(), path, x, t);
@@ -262,16 +277,9 @@ Summary run(const Options& o, const std::function<void(const Sample&)>& log) {
     sum.path_error_max = std::max(sum.path_error_max, s.path_error);
     squared_error += s.path_error * s.path_error;
     sum.orientation_error_max = std::max(sum.orientation_error_max, std::abs(s.orientation_error));
-    if (t_next >= sum.convergence_time)
+    if (t_next >= sum.convergence_time && !std::isnan(sum.pointing_error_after))
       sum.pointing_error_after = std::max(sum.pointing_error_after, std::abs(s.pointing_error));
-    for (int i = 0; i < 4; ++i) {
-      const auto& limits = model.body(i + 1).limits;
-      const double margin = std::min(x.joint_positions(i) - limits.lower, limits.upper - x.joint_positions(i));
-      if (margin < sum.joint_limit_margin) {
-        sum.joint_limit_margin = margin;
-        sum.joint_limit_joint = i + 1;
-      }
-    }
+    limit_margins(x);
     sum.linear_momentum_drift = std::max(sum.linear_momentum_drift, (s.linear_momentum - first.linear_momentum).norm());
     sum.angular_momentum_drift =
         std::max(sum.angular_momentum_drift, (s.angular_momentum - first.angular_momentum).norm());

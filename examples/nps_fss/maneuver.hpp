@@ -6,6 +6,7 @@
 
 #include <spart/spart.hpp>
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <string>
@@ -26,9 +27,9 @@ struct Options {
   Eigen::Vector4d initial_joints{0.161, -0.694, -0.007, 1.578};
   /// Initial base yaw (rad). NaN: the one that puts the end-effector at 0 deg.
   double initial_base_yaw = kNaN;
-  double path_gain = 2.0;         ///< 1/s, end-effector position feedback
-  double orientation_gain = 2.0;  ///< 1/s, end-effector orientation feedback
-  double pointing_gain = 2.0;     ///< 1/s, base pointing feedback
+  double path_gain = 5.0;         ///< 1/s, end-effector position feedback
+  double orientation_gain = 5.0;  ///< 1/s, end-effector orientation feedback
+  double pointing_gain = 5.0;     ///< 1/s, base pointing feedback
   double joint_stiffness = 400.0; ///< 1/s^2, joint-level computed torque (20 rad/s, critically damped)
   double joint_damping = 40.0;    ///< 1/s
   double max_gain = 5e3;          ///< upper bound of k in the adjugate form (Eq. 48)
@@ -42,7 +43,7 @@ std::string check(const Options& options);
 struct Sample {
   double time = 0;
   FloatingBaseState<double, 4> state;
-  Eigen::Vector4d torques = Eigen::Vector4d::Zero();  ///< joint torques applied from this instant
+  Eigen::Vector4d torques = Eigen::Vector4d::Zero();  ///< joint torques applied from this instant (end: the last ones)
   Eigen::Vector2d end_effector = Eigen::Vector2d::Zero();
   double end_effector_yaw = 0;
   Eigen::Vector2d reference = Eigen::Vector2d::Zero();  ///< where on the path it should be
@@ -69,14 +70,14 @@ struct Summary {
   double orientation_error_max = 0;               ///< rad
   double convergence_time = 0;                    ///< s, 5 pointing time constants
   double pointing_error_initial = 0;              ///< rad
-  double pointing_error_after = 0;                ///< rad, max after convergence_time
+  double pointing_error_after = 0;  ///< rad, max after convergence_time (NaN: the run ended before)
   double joint_limit_margin = 0;  ///< rad, smallest distance to a limit (negative: violated)
   int joint_limit_joint = 0;      ///< which joint (1-based) came closest
   double linear_momentum_drift = 0, angular_momentum_drift = 0;  ///< max |M(t) - M(0)|
   double out_of_plane = 0;        ///< max |z|, |roll|, |pitch| and their rates: the table keeps it planar
   double base_travel = 0;         ///< m, how far the free base drifted
   double base_rotation = 0;       ///< rad, how far the base turned (final - initial yaw)
-  double min_determinant = 0;     ///< smallest |det G| met
+  double min_determinant = 0;     ///< smallest |det G| met (NaN: no control step ran)
   double peak_torque = 0;         ///< N m
   Timing control_step, plant_step;
   long deadline_misses = 0;       ///< realtime: plant steps that finished after their wall-clock deadline

@@ -30,18 +30,19 @@ TEST(NpsFss, DefaultManeuverMeetsItsBounds) {
   EXPECT_EQ(s.plant_steps, 10000);
   EXPECT_EQ(s.control_steps, 1000);
   EXPECT_EQ(rows, 1001);  // every control step and the end
-  // Bounds (docs/nps_fss.md): the end-effector stays within 1 mm of its moving reference
-  // (measured 0.27 mm, RMS 0.14: about one control period of lag at the path's peak 0.1 m/s, cut
-  // by the feedback; it doubles at 50 Hz), at 0 deg to 0.01 deg (measured 0.0035), the base
-  // points at it to 0.01 deg once the pointing loop settled (measured 0.006), and no joint comes
-  // within 5 deg of a limit (measured 12.5).
-  EXPECT_LT(s.path_error_max, 1e-3);
-  EXPECT_LT(s.path_error_rms, 0.5e-3);
+  // Bounds (docs/nps_fss.md): the end-effector stays within 0.5 mm of its moving reference
+  // (measured 0.113 mm, RMS 0.058: a velocity bias of ~0.5 % of the path's 0.1 m/s from holding
+  // the torques over a control period, divided by the 5 /s feedback; it doubles at 50 Hz and
+  // halves with twice the gain), at 0 deg to 0.01 deg (measured 0.0017), the base points at it
+  // to 0.01 deg once the pointing loop settled (measured 0.0028), and no joint comes within 5 deg
+  // of a limit (measured 12.5).
+  EXPECT_LT(s.path_error_max, 0.5e-3);
+  EXPECT_LT(s.path_error_rms, 0.25e-3);
   EXPECT_LT(s.orientation_error_max, 0.01 * kDeg);
   EXPECT_LT(s.pointing_error_after, 0.01 * kDeg);
   EXPECT_GT(s.joint_limit_margin, 5 * kDeg);
   // Joint torques are internal and the table exerts nothing in the plane: momentum is what it
-  // was, zero, up to RK4 and round-off (measured 9e-14 kg m/s and 4e-14 kg m^2/s).
+  // was, zero, up to RK4 and round-off (measured 9e-14 kg m/s and 1e-13 kg m^2/s).
   EXPECT_LT(s.linear_momentum_drift, 1e-10);
   EXPECT_LT(s.angular_momentum_drift, 1e-10);
   EXPECT_LT(s.out_of_plane, 1e-12);  // planar by symmetry: nothing pushes it out
@@ -52,8 +53,8 @@ TEST(NpsFss, DefaultManeuverMeetsItsBounds) {
 }
 
 TEST(NpsFss, OtherRatesStillTrack) {
-  // 2 kHz plant, 50 Hz controller: twice the control lag, still within the 1 mm bound
-  // (measured 0.54 mm; pointing 0.012 deg).
+  // 2 kHz plant, 50 Hz controller: twice the error of the held torques, still within 0.5 mm
+  // (measured 0.23 mm; pointing 0.0057 deg).
   Options o;
   o.plant_rate = 2000;
   o.control_rate = 50;
@@ -62,8 +63,9 @@ TEST(NpsFss, OtherRatesStillTrack) {
   ASSERT_TRUE(s.ok) << s.error;
   EXPECT_EQ(s.plant_steps, 20000);
   EXPECT_EQ(s.control_steps, 500);
-  EXPECT_LT(s.path_error_max, 1e-3);
-  EXPECT_LT(s.pointing_error_after, 0.05 * kDeg);
+  EXPECT_LT(s.path_error_max, 0.5e-3);
+  EXPECT_LT(s.orientation_error_max, 0.02 * kDeg);
+  EXPECT_LT(s.pointing_error_after, 0.02 * kDeg);
 }
 
 TEST(NpsFss, RejectsUnusableOptions) {

@@ -10,7 +10,8 @@ namespace spart {
 
 /// Everything that drives the plant: base generalized force tau0 = [torque (base frame); force],
 /// joint forces taum, and external wrenches [torque; force] at the base's and each link's CoM
-/// (inertial frame; one column per link, fixed-joint links included). Zero by default.
+/// (inertial frame; one column per link, fixed-joint links included). Zero by default; for a
+/// Dynamic model build it from the model (the default one is empty).
 template <class Scalar, int N, int NB = N>
 struct GeneralizedForces {
   Vector6<Scalar> base = Vector6<Scalar>::Zero();
@@ -34,7 +35,9 @@ struct GeneralizedForces {
 /// configuration from u (attitude as a unit quaternion, see RungeKutta4). Build once from the
 /// model; step() allocates nothing. step() returns false when forward dynamics failed at any
 /// stage (a joint that moves no inertia, or a non-finite state or force): the state is then
-/// unreliable (NaN), and the caller decides what to do (stop the run, report it).
+/// unreliable (NaN), and the caller decides what to do (stop the run, report it). States and
+/// forces must be sized for the model (FloatingBaseState(n), GeneralizedForces(model) when
+/// Dynamic; checked in debug builds).
 template <class Scalar, int N, int NB = N>
 class FloatingBasePlant {
  public:
@@ -57,6 +60,7 @@ class FloatingBasePlant {
   /// forces(kin, dyn, state, t, Forces&) sees the kinematics of the stage's state
   /// (update_kinematics done) and may use kin and dyn for its own calls; the plant recomputes
   /// the kinematics afterwards. The Forces it is handed hold the previous stage's values.
+  /// force_function must not throw (step() is noexcept).
   template <class ForceFunction>
   bool step(const Model<Scalar, N, NB>& model, State& x, Scalar t, Scalar h, Forces& forces,
             ForceFunction&& force_function) noexcept {
@@ -71,6 +75,7 @@ class FloatingBasePlant {
 
   /// The time derivative of x under the forces (one forward-dynamics evaluation).
   bool rate(const Model<Scalar, N, NB>& model, const State& x, const Forces& forces, Rate& r) noexcept {
+    eigen_assert(forces.joints.size() == model.num_coordinates() && forces.link_wrenches.cols() == model.num_links());
     update(model, x);
     r.base_velocity = x.base_velocity;
     r.joint_rates = x.joint_rates;

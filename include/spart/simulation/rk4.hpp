@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <type_traits>
+
 namespace spart {
 
 /// Configuration and velocities of a floating-base system. u0 = [omega0 in the base frame;
@@ -18,6 +20,7 @@ struct FloatingBaseState {
   Vector6<Scalar> base_velocity = Vector6<Scalar>::Zero();                          ///< u0
   VectorN<Scalar, N> joint_rates = detail::default_vector<Scalar, N>(Scalar(0));      ///< um
 
+  /// Fixed N: the zero state. Dynamic: empty joint vectors (size them, or use State(n)).
   FloatingBaseState() = default;
   /// Zero state sized for n joints (what a Dynamic state needs before use).
   explicit FloatingBaseState(int n)
@@ -47,18 +50,24 @@ struct FloatingBaseRate {
 /// quaternion along q' = q (0, omega0) / 2 and renormalizes it, so R0 stays a rotation to
 /// round-off (the projection keeps RK4's fourth order). The integrator owns its stage storage:
 /// build it once (sized from n for Dynamic), then step() allocates nothing and calls rate
-/// four times. rate may be any callable; a lambda costs no indirection.
+/// four times. rate may be any callable (a lambda costs no indirection) and must not throw:
+/// step() is noexcept. The state must be sized for the integrator's n (checked in debug
+/// builds); its attitude is normalized on entry.
 template <class Scalar, int N>
 class RungeKutta4 {
  public:
   using State = FloatingBaseState<Scalar, N>;
   using Rate = FloatingBaseRate<Scalar, N>;
 
-  RungeKutta4() = default;
+  /// Fixed N only: a Dynamic integrator needs its size.
+  template <int M = N, std::enable_if_t<M != Dynamic, int> = 0>
+  RungeKutta4() {}
   explicit RungeKutta4(int n) : stage_(n), k_(n), sum_(n) {}
 
   template <class RateFunction>
   void step(State& x, Scalar t, Scalar h, RateFunction&& rate) noexcept {
+    eigen_assert(x.joint_positions.size() == k_.joint_rates.size() && x.joint_rates.size() == k_.joint_rates.size());
+    x.base_attitude.normalize();
     const Scalar half = h / Scalar(2);
     rate(x, t, k_);
     attitude_rate(x, k_, dq_);

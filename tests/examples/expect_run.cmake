@@ -1,0 +1,28 @@
+# Runs PROGRAM with ARGS (a list) and -o LOG, and checks its exit status (EXIT), that its
+# output contains OUTPUT, and, on success, that LOG holds a header and rows.
+#   cmake -DPROGRAM=... -DEXIT=0 -DLOG=... -DARGS="a;b" -DOUTPUT="text" -P expect_run.cmake
+file(REMOVE ${LOG})
+execute_process(COMMAND ${PROGRAM} ${ARGS} -o ${LOG}
+  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT status EQUAL EXIT)
+  message(FATAL_ERROR "exit status ${status}, expected ${EXIT}")
+endif()
+string(FIND "${out}${err}" "${OUTPUT}" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "the output does not say '${OUTPUT}'")
+endif()
+if(EXIT EQUAL 0)
+  if(NOT EXISTS ${LOG})
+    message(FATAL_ERROR "no log written to ${LOG}")
+  endif()
+  file(STRINGS ${LOG} lines)
+  list(LENGTH lines n)
+  list(GET lines 0 header)
+  if(n LESS 100 OR NOT header MATCHES "^time,base_x,")
+    message(FATAL_ERROR "${LOG}: ${n} lines, header '${header}'")
+  endif()
+  if("${out}" MATCHES "VIOLATED|[^A-Za-z]-?nan[^A-Za-z]")
+    message(FATAL_ERROR "the summary reports a violated limit or NaN")
+  endif()
+endif()
