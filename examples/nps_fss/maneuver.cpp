@@ -41,7 +41,7 @@ class Controller {
  public:
   Controller(const Arm& arm, const Options& o, const Path& path)
       : arm_(arm), options_(o), path_(path), drm_(arm.model, drm_options(arm, o)),
-        joints_(arm.model, joint_options(o)), map_(arm.model) {}
+        joints_(arm.model, joint_options(o)) {}
 
   /// Torques to hold over the next control period dt, from the measured state x at time t
   /// (kin holds its kinematics). false when a call failed.
@@ -61,9 +61,10 @@ class Controller {
     const double phi_rate = (d.x() * d_rate.y() - d.y() * d_rate.x()) / d.squaredNorm();
     Vector6<double> base = Vector6<double>::Zero();
     base(2) = phi_rate + options_.pointing_gain * wrap(phi - yaw(kin.R[0]));
-    // M' = H0 u0 + H0m um, the momentum the maneuver must respect (zero here, measured anyway)
-    if (!map_.update(model, kin, dyn, 0, kin.r[0])) return false;
-    const Vector6<double> momentum = map_.momentum(x.base_velocity, x.joint_rates);
+    // M' = H0 u0 + H0m um, the momentum the maneuver must respect (zero here, measured anyway):
+    // the base rows of H u are [angular momentum about r0, base frame; linear momentum], O(n).
+    Vector6<double> momentum;
+    momentum << kin.R[0].transpose() * angular_momentum(model, kin, kin.r[0]), linear_momentum(model, kin);
     const Eigen::Vector4d rates = drm_(model, kin, dyn, base, task, momentum);
     if (!started_) {
       q_des_ = x.joint_positions;
@@ -103,7 +104,6 @@ class Controller {
   Path path_;
   ReactionManeuver<double, 4> drm_;
   ComputedTorque<double, 4> joints_;
-  FloatingBaseJacobian<double, 4> map_;
   Eigen::Vector4d q_des_ = Eigen::Vector4d::Zero(), rates_previous_ = Eigen::Vector4d::Zero();
   bool started_ = false;
 };

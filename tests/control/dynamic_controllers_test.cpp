@@ -29,12 +29,17 @@ struct Reference {
   Vq qdd(double t) const { return amplitude * (-w * w * std::sin(w * t)); }
 };
 
-TEST(ComputedTorque, FloatingBaseJointsTrackAndErrorsDecay) {
-  const auto arm = nps_arm();
+/// Joint gains of the computed-torque tests: 25 /s^2, 10 /s (a double pole at -5).
+ComputedTorqueOptions<double, kN> critically_damped() {
   ComputedTorqueOptions<double, kN> o;
   o.stiffness = Vq::Constant(25.0);
   o.damping = Vq::Constant(10.0);
-  ComputedTorque<double, kN> control(arm.model, o);
+  return o;
+}
+
+TEST(ComputedTorque, FloatingBaseJointsTrackAndErrorsDecay) {
+  const auto arm = nps_arm();
+  ComputedTorque<double, kN> control(arm.model, critically_damped());
   Plant plant(arm.model);
   Forces forces;
   bool ok = true;
@@ -65,10 +70,7 @@ TEST(ComputedTorque, FloatingBaseJointsTrackAndErrorsDecay) {
 
 TEST(ComputedTorque, BaseReactionCompensationHoldsTheBase) {
   const auto arm = nps_arm();
-  ComputedTorqueOptions<double, kN> o;
-  o.stiffness = Vq::Constant(25.0);
-  o.damping = Vq::Constant(10.0);
-  ComputedTorque<double, kN> control(arm.model, o);
+  ComputedTorque<double, kN> control(arm.model, critically_damped());
   Plant plant(arm.model);
   Forces forces;
   bool ok = true;
