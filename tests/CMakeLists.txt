@@ -25,6 +25,8 @@ add_executable(spart_tests
   control/controllers_test.cpp
   control/dynamic_controllers_test.cpp
   simulation/rk4_test.cpp
+  analysis/manipulability_test.cpp
+  analysis/workspace_test.cpp
   io/robot_json_test.cpp)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)

@@ -184,6 +184,16 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   x.joint_rates = um;
   x.base_velocity = u0;
   forces.joints.setConstant(Scalar(0.5));
+  spart::ManipulabilityOptions<Scalar> mo;
+  mo.body = model.num_bodies() - 1;
+  mo.rows << 0, 0, 1, 1, 1, 0;
+  spart::Manipulability<Scalar, N, NB> fixed_base(model, mo);
+  mo.floating_base = true;
+  mo.rows.setOnes();  // more rows than some models have joints: rank-deficient on purpose
+  spart::Manipulability<Scalar, N, NB> floating_base(model, mo);
+  const spart::JointSpaceGrid<Scalar, N, NB> grid(model, 2);
+  spart::VectorN<Scalar, N> q_sweep(nq);
+  spart::KinematicsData<Scalar, N, NB> kin_sweep(model);
 
   NoAllocation guard;
   spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
@@ -211,6 +221,18 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = plant.step(model, x, Scalar(0), Scalar(0.001), forces,
                   [](auto&, auto&, const auto& s, Scalar, auto& f) { f.joints = -s.joint_rates; }) && ok;
   ok = x.joint_positions.allFinite() && ok;
+  // analysis: manipulability ellipsoids and a joint-space sweep
+  spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
+  Scalar measures = fixed_base.kinematic(model, kin, dyn).measure + fixed_base.static_force(model, kin, dyn).measure +
+                    fixed_base.dynamic(model, kin, dyn).measure + floating_base.kinematic(model, kin, dyn).measure +
+                    floating_base.dynamic(model, kin, dyn).measure;
+  ok = std::isfinite(static_cast<double>(measures)) && ok;
+  if (grid.size() <= 4096) {  // 2^n samples: not for the 40-joint chain
+    Scalar reach = 0;
+    spart::sweep_workspace(model, kin_sweep, grid, q_sweep, R0, r0, nb, spart::Vector3<Scalar>::Zero(),
+                           [&](const auto&, const auto&, const spart::Vector3<Scalar>& p) { reach += p.norm(); });
+    ok = reach > Scalar(0) && ok;
+  }
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

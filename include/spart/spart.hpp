@@ -1,6 +1,8 @@
 // spart/spart.hpp - everything in the header-only core.
 #pragma once
 
+#include "spart/analysis/manipulability.hpp"
+#include "spart/analysis/workspace.hpp"
 #include "spart/attitude.hpp"
 #include "spart/config.hpp"
 #include "spart/control/computed_torque.hpp"
