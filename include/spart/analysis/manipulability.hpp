@@ -69,7 +69,6 @@ class Manipulability {
     house_.setZero(nq);
     square_.setZero(m, m);
     H0m_.setZero(6, nq);
-    H0inv_H0m_.setZero(6, nq);
     Hm_.setZero(nq, nq);
     result_.dimension = m;
     result_.axes.setZero(m, m);
@@ -95,12 +94,8 @@ class Manipulability {
                                    DynamicsData<Scalar, N, NB>& dyn) noexcept {
     jacobian_rows(model, kin, dyn);
     generalized_inertia(model, kin, dyn, H0_, H0m_, Hm_);
-    if (options_.floating_base) {  // H* = Hm - H0m^T H0^-1 H0m: the joints' inertia with the base free
-      H0_llt_.compute(H0_);
-      H0inv_H0m_ = H0m_;
-      H0_llt_.solveInPlace(H0inv_H0m_);
-      Hm_.noalias() -= H0m_.transpose() * H0inv_H0m_;
-    }
+    if (options_.floating_base)  // H* = Hm - H0m^T H0^-1 H0m (H0^-1 H0m: jacobian_rows' map has it)
+      Hm_.noalias() -= map_.H0m().transpose() * map_.base_response();
     M_llt_.compute(Hm_);
     MinvJt_ = J_.transpose();  // M^-1 J^T; J M^-1 = (M^-1 J^T)^T, M symmetric
     M_llt_.solveInPlace(MinvJt_);
@@ -184,9 +179,8 @@ class Manipulability {
   RowsJacobian J_, JMinv_;
   JointsByRows MinvJt_;
   Matrix6<Scalar> H0_;
-  Matrix6N<Scalar, N> H0m_, H0inv_H0m_;
+  Matrix6N<Scalar, N> H0m_;
   JointMatrix Hm_;
-  Eigen::LLT<Matrix6<Scalar>> H0_llt_;
   Eigen::LLT<JointMatrix> M_llt_;
   JointsByRows work_;
   VectorN<Scalar, N> house_;
