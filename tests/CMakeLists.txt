@@ -8,26 +8,27 @@ target_compile_definitions(spart_test_support PUBLIC
   SPART_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Main suite: one file per header area.
-add_executable(spart_tests
-  attitude_test.cpp
-  model/validate_test.cpp
-  model/dh_test.cpp
-  kinematics/reference_test.cpp
-  kinematics/independent_test.cpp
-  kinematics/tree_test.cpp
-  kinematics/float_test.cpp
-  dynamics/reference_test.cpp
-  dynamics/independent_test.cpp
-  dynamics/float_test.cpp
-  dynamics/conservation_test.cpp
-  dynamics/singular_test.cpp
-  control/controllers_test.cpp
-  control/dynamic_controllers_test.cpp
-  simulation/rk4_test.cpp
-  analysis/manipulability_test.cpp
-  analysis/workspace_test.cpp
+# Main suite: one file per header area. The files are compiled in unity groups (CMake's
+# UNITY_BUILD, GROUP mode): files of one area instantiate the same algorithms for the same
+# model types, and compiling them once per group instead of once per file cuts the suite's
+# build time, which is most of CI's time (-DSPART_TEST_UNITY_BUILD=OFF compiles file by file).
+option(SPART_TEST_UNITY_BUILD "Compile the main test suite in unity groups" ON)
+set(spart_test_sources)
+macro(spart_test_group name)
+  set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
+  list(APPEND spart_test_sources ${ARGN})
+endmacro()
+spart_test_group(kinematics attitude_test.cpp model/validate_test.cpp model/dh_test.cpp
+  kinematics/reference_test.cpp kinematics/independent_test.cpp kinematics/tree_test.cpp
   io/robot_json_test.cpp)
+spart_test_group(float kinematics/float_test.cpp dynamics/float_test.cpp)
+spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.cpp
+  dynamics/singular_test.cpp)
+spart_test_group(control control/controllers_test.cpp control/dynamic_controllers_test.cpp
+  simulation/rk4_test.cpp dynamics/conservation_test.cpp)
+spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp)
+add_executable(spart_tests ${spart_test_sources})
+set_target_properties(spart_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 
@@ -62,17 +63,28 @@ target_include_directories(spart_doc_snippets_test PRIVATE ${SPART_SNIPPET_DIR})
 target_link_libraries(spart_doc_snippets_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
 gtest_discover_tests(spart_doc_snippets_test DISCOVERY_TIMEOUT 60)
 
-# No heap allocation in any kinematics call: its own executable, because it replaces the
-# global operator new and routes Eigen's assertions (EIGEN_RUNTIME_NO_MALLOC) to a counter.
-add_executable(spart_no_allocation_test no_allocation_test.cpp)
-target_link_libraries(spart_no_allocation_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
-gtest_discover_tests(spart_no_allocation_test DISCOVERY_TIMEOUT 60)
+# The core's constraints: no heap allocation in any call, and no exceptions or RTTI needed.
+# Both are properties of the code, not of the optimization level (Eigen picks its temporaries at
+# compile time), and the sanitizer preset (debug-asan) runs the same algorithms in the main
+# suite: that preset turns them off (SPART_TEST_CONSTRAINTS=OFF) to save CI a third of its
+# build; every other build, and so CI's release run, has them.
+option(SPART_TEST_CONSTRAINTS "Build the no-allocation and no-exceptions tests" ON)
+if(SPART_TEST_CONSTRAINTS)
+  # No heap allocation in any call: its own executable, because it replaces the
+  # global operator new and routes Eigen's assertions (EIGEN_RUNTIME_NO_MALLOC) to a counter.
+  # One file per model type, so the two cores share its long compile.
+  add_executable(spart_no_allocation_test no_allocation/guard.cpp no_allocation/fixed_size_test.cpp
+    no_allocation/float_test.cpp no_allocation/runtime_sized_test.cpp)
+  target_include_directories(spart_no_allocation_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(spart_no_allocation_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+  gtest_discover_tests(spart_no_allocation_test DISCOVERY_TIMEOUT 60)
 
-# The core compiles and runs without exceptions and RTTI.
-add_executable(spart_no_exceptions_test no_exceptions_test.cpp)
-target_link_libraries(spart_no_exceptions_test PRIVATE spart::spart spart_warnings)
-target_compile_options(spart_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti)
-add_test(NAME spart_no_exceptions_test COMMAND spart_no_exceptions_test)
+  # The core compiles and runs without exceptions and RTTI.
+  add_executable(spart_no_exceptions_test no_exceptions_test.cpp)
+  target_link_libraries(spart_no_exceptions_test PRIVATE spart::spart spart_warnings)
+  target_compile_options(spart_no_exceptions_test PRIVATE -fno-exceptions -fno-rtti)
+  add_test(NAME spart_no_exceptions_test COMMAND spart_no_exceptions_test)
+endif()
 
 # Consumers: find_package(spart CONFIG) from an install prefix, and add_subdirectory.
 add_test(NAME spart_package_consumer

@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-namespace spart::test {
+namespace spart::test::dynamic_controllers {  // named: the file shares a unity build with others
 namespace {
 
 constexpr int kN = 4;
@@ -142,4 +142,4 @@ TEST(TransposeJacobian, EndEffectorReachesTheTargetPose) {
 }
 
 }  // namespace
-}  // namespace spart::test
+}  // namespace spart::test::dynamic_controllers

@@ -10,7 +10,7 @@
 
 #include <cstdio>
 
-namespace spart::test {
+namespace spart::test::conservation {  // named: the file shares a unity build with others
 namespace {
 
 constexpr int kN = 7;
@@ -79,4 +79,4 @@ TEST(FreeFloatingConservation, SevenJointArmTumblingTenSeconds) {
 }
 
 }  // namespace
-}  // namespace spart::test
+}  // namespace spart::test::conservation

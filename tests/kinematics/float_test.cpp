@@ -11,7 +11,7 @@ namespace {
 // 7 joint contributions of similar depth. A first-order bound of 7 levels x ~10 roundings x u
 // gives 4e-6 relative to the largest entry of each output; we assert 1e-5.
 // Measured on this suite: worst 2.5e-7.
-constexpr double kFloatRel = 1e-5;
+constexpr double kKinematicsFloatRel = 1e-5;
 
 TEST(FloatInstantiation, SevenJointArmAgreesWithDouble) {
   const ReferenceFile f = load_reference("kuka_iiwa");
@@ -23,10 +23,10 @@ TEST(FloatInstantiation, SevenJointArmAgreesWithDouble) {
     const State s = state_from_inputs(st["inputs"]);
     const Outputs d = evaluate_kinematics(fixed.value, s);
     const Outputs fl = evaluate_kinematics(model_f, s);
-    for (const auto& [key, value] : d.mat) SPART_EXPECT_NEAR_REL(fl.mat.at(key), value, kFloatRel, "float " + key);
+    for (const auto& [key, value] : d.mat) SPART_EXPECT_NEAR_REL(fl.mat.at(key), value, kKinematicsFloatRel, "float " + key);
     for (const auto& [key, list] : d.stacks)
       for (std::size_t k = 0; k < list.size(); ++k)
-        SPART_EXPECT_NEAR_REL(fl.stacks.at(key)[k], list[k], kFloatRel, "float " + key);
+        SPART_EXPECT_NEAR_REL(fl.stacks.at(key)[k], list[k], kKinematicsFloatRel, "float " + key);
   }
 }
 

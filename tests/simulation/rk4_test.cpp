@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace spart::test {
+namespace spart::test::rk4 {  // named: the file shares a unity build with others
 namespace {
 
 constexpr int kN = 7;
@@ -63,4 +63,4 @@ TEST(RungeKutta4, FourthOrderInAttitudeAndState) {
 }
 
 }  // namespace
-}  // namespace spart::test
+}  // namespace spart::test::rk4

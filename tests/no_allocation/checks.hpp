@@ -1,59 +1,28 @@
-// Every kinematics and dynamics call runs without touching the heap. Two nets: a counting global
-// operator new (std::vector, any new) and Eigen's EIGEN_RUNTIME_NO_MALLOC check, whose
-// assertion is routed to a counter so that it works in Release builds too.
-// This file is its own executable: the replaced operator new and eigen_assert apply to it alone.
+// The no-allocation nets and the calls they watch, shared by the no-allocation test files.
+// Two nets: a counting global operator new (std::vector, any new; replaced in guard.cpp) and
+// Eigen's EIGEN_RUNTIME_NO_MALLOC check, whose assertion is routed to a counter so that it
+// works in Release builds too. Every file of the executable includes this header first, so
+// all of them see the same eigen_assert (one definition of Eigen's inline functions).
+#pragma once
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <atomic>
-namespace {
-std::atomic<int> eigen_assert_failures{0};
-}
+namespace spart::test {
+extern std::atomic<int> eigen_assert_failures;  // guard.cpp
+extern std::atomic<bool> counting_allocations;
+extern std::atomic<int> allocations;
+}  // namespace spart::test
 #define eigen_assert(x) \
   do {                  \
-    if (!(x)) ++eigen_assert_failures; \
+    if (!(x)) ++spart::test::eigen_assert_failures; \
   } while (false)
 
 #include "support/random_models.hpp"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <new>
+#include <cmath>
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<int> allocations{0};
-
-void* counted_alloc(std::size_t n) {
-  if (counting) ++allocations;
-  void* p = std::malloc(n ? n : 1);
-  if (!p) std::abort();
-  return p;
-}
-void* counted_aligned_alloc(std::size_t n, std::align_val_t a) {
-  if (counting) ++allocations;
-  const std::size_t al = static_cast<std::size_t>(a);
-  void* p = std::aligned_alloc(al, (n + al - 1) / al * al);
-  if (!p) std::abort();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned_alloc(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-namespace {
+namespace spart::test {
 
 /// Counts heap use (operator new and Eigen's malloc) while alive.
 class NoAllocation {
@@ -62,11 +31,11 @@ class NoAllocation {
     allocations = 0;
     eigen_assert_failures = 0;
     Eigen::internal::set_is_malloc_allowed(false);
-    counting = true;
+    counting_allocations = true;
   }
   ~NoAllocation() { stop(); }
   void stop() {
-    counting = false;
+    counting_allocations = false;
     Eigen::internal::set_is_malloc_allowed(true);
   }
   int heap_uses() const { return allocations + eigen_assert_failures; }
@@ -243,52 +212,4 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   return guard.heap_uses();
 }
 
-TEST(NoAllocation, GuardSeesHeapUse) {  // the net itself can fail
-  NoAllocation guard;
-  auto* v = new std::vector<double>(100);
-  Eigen::MatrixXd m(20, 20);
-  m.setZero();
-  guard.stop();
-  delete v;
-  EXPECT_GE(guard.heap_uses(), 3);  // two news and one Eigen malloc
-}
-
-TEST(NoAllocation, FixedSizeNpsArmDoubleAndFloat) {
-  const auto arm = spart::nps_arm();
-  const Eigen::Vector4d q(0.1, 0.2, 0.3, 0.4);
-  EXPECT_EQ(run_kinematics(arm.model, q, q, q), 0);
-  const auto arm_f = spart::nps_arm<float>();
-  const Eigen::Vector4f qf(0.1f, 0.2f, 0.3f, 0.4f);
-  EXPECT_EQ(run_kinematics(arm_f.model, qf, qf, qf), 0);
-  EXPECT_EQ(run_dynamics(arm.model, q, q, q), 0);
-  EXPECT_EQ(run_dynamics(arm_f.model, qf, qf, qf), 0);
-}
-
-TEST(NoAllocation, FixedSizeTreeWithFixedJoints) {
-  std::mt19937 rng(5);
-  const auto fixed = spart::resize_model<5, 7>(spart::test::random_tree({0, 1, 2, 3, 4, 2, 6}, rng,
-                                                                          spart::test::JointMix::mixed, {1, 5}));
-  ASSERT_TRUE(fixed.ok());
-  const Eigen::Matrix<double, 5, 1> q = Eigen::Matrix<double, 5, 1>::Constant(0.3);
-  EXPECT_EQ(run_kinematics(fixed.value, q, q, q), 0);
-  EXPECT_EQ(run_dynamics(fixed.value, q, q, q), 0);
-}
-
-TEST(NoAllocation, RuntimeSizedModelAllocatesOnlyWhenBuilt) {
-  std::mt19937 rng(6);
-  const spart::ModelXd model = spart::test::random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng);
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.3);
-  EXPECT_EQ(run_kinematics(model, q, q, q), 0);
-  EXPECT_EQ(run_dynamics(model, q, q, q), 0);
-}
-
-TEST(NoAllocation, RuntimeSizedLongChainDynamics) {  // H of 46 x 46: Eigen's blocked Cholesky
-  std::mt19937 rng(8);
-  std::vector<int> parents(40);
-  for (int i = 0; i < 40; ++i) parents[static_cast<std::size_t>(i)] = i;
-  const spart::ModelXd model = spart::test::random_tree(parents, rng);
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.05);
-  EXPECT_EQ(run_dynamics(model, q, q, q), 0);
-}
-
-}  // namespace
+}  // namespace spart::test
