@@ -26,7 +26,8 @@ spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.
   dynamics/singular_test.cpp)
 spart_test_group(control control/controllers_test.cpp control/dynamic_controllers_test.cpp
   simulation/rk4_test.cpp dynamics/conservation_test.cpp)
-spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp)
+spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp
+  analysis/straight_path_test.cpp)
 add_executable(spart_tests ${spart_test_sources})
 set_target_properties(spart_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
@@ -58,6 +59,7 @@ endfunction()
 set(SPART_SNIPPET_DIR ${CMAKE_CURRENT_BINARY_DIR}/snippets)
 spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/control.md ${SPART_SNIPPET_DIR}/control_md_snippet.inc)
 spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/simulation.md ${SPART_SNIPPET_DIR}/simulation_md_snippet.inc)
+spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/analysis.md ${SPART_SNIPPET_DIR}/analysis_md_snippet.inc)
 add_executable(spart_doc_snippets_test doc_snippets_test.cpp)
 target_include_directories(spart_doc_snippets_test PRIVATE ${SPART_SNIPPET_DIR})
 target_link_libraries(spart_doc_snippets_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
@@ -116,4 +118,26 @@ if(TARGET spart-nps-fss)
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=2
       -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_rejected.csv "-DARGS=--no-such-option"
       "-DOUTPUT=no-such-option" -P ${expect})
+endif()
+
+# The analysis program (examples/analysis): each subcommand writes its CSV and summary; a bad
+# joint count exits 2.
+if(TARGET spart-analysis)
+  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
+  add_test(NAME spart_analysis_workspace
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_workspace.csv "-DARGS=workspace;--links;2;--samples;181"
+      "-DOUTPUT=area" "-DHEADER=^x,y,km,boundary$" -DMIN_LINES=1000 -P ${expect})
+  add_test(NAME spart_analysis_straight_paths
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_paths.csv "-DARGS=straight-paths;--directions;8"
+      "-DOUTPUT=0 off path, 0 distance, 0 failed" "-DHEADER=^direction,s,x,y," -DMIN_LINES=100 -P ${expect})
+  add_test(NAME spart_analysis_manipulability
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_ellipse.csv "-DARGS=manipulability;--links;3;--floating"
+      "-DOUTPUT=kinematic  semi-axes" "-DHEADER=^kind,x,y$" -DMIN_LINES=200 -P ${expect})
+  add_test(NAME spart_analysis_rejects_wrong_joint_count
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=2
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_rejected.csv "-DARGS=manipulability;--links;2;--joints;1"
+      "-DOUTPUT=needs 2 values" -P ${expect})
 endif()

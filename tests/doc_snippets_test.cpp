@@ -1,4 +1,4 @@
-// The code blocks of docs/control.md and docs/simulation.md compile and run as written: CMake
+// The code blocks of docs/control.md, docs/simulation.md and docs/analysis.md compile and run as written: CMake
 // copies each block into the build tree and this file includes it with the context the text
 // names (the NPS arm, its workspaces and a measured state).
 #include <spart/spart.hpp>
@@ -26,6 +26,13 @@ TEST(DocSnippets, SimulationMd) {
 #include "simulation_md_snippet.inc"
   EXPECT_TRUE(tip.allFinite());
   EXPECT_GT(x.base_velocity.norm(), 0.0);  // the torques moved the free base
+}
+
+TEST(DocSnippets, AnalysisMd) {
+#include "analysis_md_snippet.inc"
+  EXPECT_GT(km, 0.0);
+  EXPECT_GT(at_limit, 0);  // 30 of 72 lines end at a joint limit (docs/analysis.md, Fig. 6)
+  EXPECT_LT(at_limit, 36);
 }
 
 }  // namespace

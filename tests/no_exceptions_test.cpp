@@ -104,6 +104,25 @@ int main() {
     if (!plant.step(arm.model, state, 0.001, forces)) return 15;
   plant.update(arm.model, state);
   if ((spart::linear_momentum(arm.model, plant.kinematics()) - p_start).norm() > 1e-10 * p_start.norm()) return 16;
+  // analysis: manipulability at the plant's last state, and a straight path from it
+  spart::ManipulabilityOptions<double> mo;
+  mo.body = 4;
+  mo.point = arm.end_effector.p;
+  mo.rows << 0, 0, 0, 1, 1, 0;
+  mo.floating_base = true;
+  spart::Manipulability<double, 4> manipulability(arm.model, mo);
+  if (!(manipulability.kinematic(arm.model, d, dyn).measure > 0) || !(manipulability.dynamic(arm.model, d, dyn).measure > 0))
+    return 17;
+  spart::StraightPathOptions<double> po;
+  po.body = 4;
+  po.point = arm.end_effector.p;
+  po.rows << 1, 1, 0;
+  po.max_distance = 0.05;
+  spart::StraightPath<double, 4> paths(arm.model, po);
+  spart::FloatingBaseState<double, 4> path_end;
+  const auto path = paths.run(arm.model, d, dyn, state, Eigen::Vector3d(0.0, 1.0, 0.0), path_end);
+  if (path.stop == spart::PathStop::failed || !(path.distance > 0)) return 18;
+  std::printf("straight path: %s after %.3f m\n", spart::to_string(path.stop), path.distance);
   std::puts("no-exceptions build OK");
   return 0;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "spart/analysis/manipulability.hpp"
+#include "spart/analysis/straight_path.hpp"
 #include "spart/analysis/workspace.hpp"
 #include "spart/attitude.hpp"
 #include "spart/config.hpp"

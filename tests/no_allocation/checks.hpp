@@ -163,6 +163,14 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   const spart::JointSpaceGrid<Scalar, N, NB> grid(model, 2);
   spart::VectorN<Scalar, N> q_sweep(nq);
   spart::KinematicsData<Scalar, N, NB> kin_sweep(model);
+  spart::StraightPathOptions<Scalar> po;
+  po.body = model.num_bodies() - 1;
+  po.step = Scalar(0.002);
+  po.max_distance = Scalar(0.01);
+  po.refinements = 4;
+  spart::StraightPath<Scalar, N, NB> paths(model, po);
+  typename spart::StraightPath<Scalar, N, NB>::State path_start(nq), path_end(nq);
+  path_start.joint_positions = qm;
 
   NoAllocation guard;
   spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
@@ -202,6 +210,9 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
                            [&](const auto&, const auto&, const spart::Vector3<Scalar>& p) { reach += p.norm(); });
     ok = reach > Scalar(0) && ok;
   }
+  // analysis: a short straight path (a stop or the distance; either way a run with its bisection)
+  const auto path = paths.run(model, kin, dyn, path_start, spart::Vector3<Scalar>(Scalar(1), Scalar(0), Scalar(0)), path_end);
+  ok = path.steps >= 0 && path_end.joint_positions.allFinite() && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();
