@@ -14,5 +14,12 @@ if(CLI11_FOUND)
   add_executable(spart-nps-fss nps_fss/main.cpp)
   target_link_libraries(spart-nps-fss PRIVATE spart_nps_fss CLI11::CLI11 spart_warnings)
 else()
-  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss is not built")
+  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss and spart-analysis are not built")
+endif()
+
+# Workspace and manipulability of the planar exemplary arms (paper Fig. 5-7): CSV for
+# examples/analysis/plot.py.
+if(CLI11_FOUND)
+  add_executable(spart-analysis analysis/main.cpp)
+  target_link_libraries(spart-analysis PRIVATE spart::spart CLI11::CLI11 spart_warnings)
 endif()

@@ -1,6 +1,7 @@
 # Runs PROGRAM with ARGS (a list) and -o LOG, and checks its exit status (EXIT), that its
 # output contains OUTPUT, and, on success, that LOG holds a header and rows.
 #   cmake -DPROGRAM=... -DEXIT=0 -DLOG=... -DARGS="a;b" -DOUTPUT="text" -P expect_run.cmake
+# HEADER (a regex, default "^time,base_x,") and MIN_LINES (default 100) describe the log.
 file(REMOVE ${LOG})
 execute_process(COMMAND ${PROGRAM} ${ARGS} -o ${LOG}
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -19,7 +20,13 @@ if(EXIT EQUAL 0)
   file(STRINGS ${LOG} lines)
   list(LENGTH lines n)
   list(GET lines 0 header)
-  if(n LESS 100 OR NOT header MATCHES "^time,base_x,")
+  if(NOT DEFINED HEADER)
+    set(HEADER "^time,base_x,")
+  endif()
+  if(NOT DEFINED MIN_LINES)
+    set(MIN_LINES 100)
+  endif()
+  if(n LESS MIN_LINES OR NOT header MATCHES "${HEADER}")
     message(FATAL_ERROR "${LOG}: ${n} lines, header '${header}'")
   endif()
   if("${out}" MATCHES "VIOLATED|[^A-Za-z]-?nan[^A-Za-z]")
