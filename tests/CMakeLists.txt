@@ -104,40 +104,38 @@ if(TARGET spart_nps_fss)
   target_link_libraries(spart_nps_fss_test PRIVATE spart_nps_fss spart_warnings GTest::gtest_main)
   gtest_discover_tests(spart_nps_fss_test DISCOVERY_TIMEOUT 60)
 endif()
+# A run of an example program: its exit status, output and CSV log (examples/expect_run.cmake).
+#   spart_program_test(name target exit "args" "expected output" [HEADER regex] [MIN_LINES n])
+function(spart_program_test name target exit args output)
+  cmake_parse_arguments(PARSE_ARGV 5 run "" "HEADER;MIN_LINES" "")
+  set(extra)
+  if(DEFINED run_HEADER)
+    list(APPEND extra "-DHEADER=${run_HEADER}")
+  endif()
+  if(DEFINED run_MIN_LINES)
+    list(APPEND extra "-DMIN_LINES=${run_MIN_LINES}")
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> -DEXIT=${exit}
+      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/${name}.csv "-DARGS=${args}" "-DOUTPUT=${output}" ${extra}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
+endfunction()
+
 if(TARGET spart-nps-fss)
-  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
-  add_test(NAME spart_nps_fss_program
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=0
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_program.csv "-DARGS=--duration;3;--path-time;2"
-      "-DOUTPUT=momentum drift" -P ${expect})
-  add_test(NAME spart_nps_fss_program_rejects_bad_rates
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=2
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_rejected.csv "-DARGS=--control-rate;300"
-      "-DOUTPUT=whole multiple" -P ${expect})
-  add_test(NAME spart_nps_fss_program_rejects_bad_command_line
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-nps-fss> -DEXIT=2
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/nps_fss_rejected.csv "-DARGS=--no-such-option"
-      "-DOUTPUT=no-such-option" -P ${expect})
+  spart_program_test(spart_nps_fss_program spart-nps-fss 0 "--duration;3;--path-time;2" "momentum drift")
+  spart_program_test(spart_nps_fss_program_rejects_bad_rates spart-nps-fss 2 "--control-rate;300" "whole multiple")
+  spart_program_test(spart_nps_fss_program_rejects_bad_command_line spart-nps-fss 2 "--no-such-option" "no-such-option")
 endif()
 
 # The analysis program (examples/analysis): each subcommand writes its CSV and summary; a bad
 # joint count exits 2.
 if(TARGET spart-analysis)
-  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
-  add_test(NAME spart_analysis_workspace
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_workspace.csv "-DARGS=workspace;--links;2;--samples;181"
-      "-DOUTPUT=area" "-DHEADER=^x,y,km,boundary$" -DMIN_LINES=1000 -P ${expect})
-  add_test(NAME spart_analysis_straight_paths
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_paths.csv "-DARGS=straight-paths;--directions;8"
-      "-DOUTPUT=0 off path, 0 distance, 0 failed" "-DHEADER=^direction,s,x,y," -DMIN_LINES=100 -P ${expect})
-  add_test(NAME spart_analysis_manipulability
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=0
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_ellipse.csv "-DARGS=manipulability;--links;3;--floating"
-      "-DOUTPUT=kinematic  semi-axes" "-DHEADER=^kind,x,y$" -DMIN_LINES=200 -P ${expect})
-  add_test(NAME spart_analysis_rejects_wrong_joint_count
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:spart-analysis> -DEXIT=2
-      -DLOG=${CMAKE_CURRENT_BINARY_DIR}/analysis_rejected.csv "-DARGS=manipulability;--links;2;--joints;1"
-      "-DOUTPUT=needs 2 values" -P ${expect})
+  spart_program_test(spart_analysis_workspace spart-analysis 0 "workspace;--links;2;--samples;181" "area"
+    HEADER "^x,y,km,boundary$" MIN_LINES 1000)
+  spart_program_test(spart_analysis_straight_paths spart-analysis 0 "straight-paths;--directions;8"
+    "0 off path, 0 distance, 0 failed" HEADER "^direction,s,x,y," MIN_LINES 100)
+  spart_program_test(spart_analysis_manipulability spart-analysis 0 "manipulability;--links;3;--floating"
+    "kinematic  semi-axes" HEADER "^kind,x,y$" MIN_LINES 200)
+  spart_program_test(spart_analysis_rejects_wrong_joint_count spart-analysis 2 "manipulability;--links;2;--joints;1"
+    "needs 2 values")
 endif()

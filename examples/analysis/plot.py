@@ -47,6 +47,20 @@ def arm(ax, rows, **style):
     return points
 
 
+def label(ax, title, legend=None):
+    ax.set_title(title)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    if legend:
+        ax.legend(loc=legend, fontsize=8)
+
+
+def save(fig, out):
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
+
+
 def workspace_figure(plt, np, tmp, program, out):
     fig, axes = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
     for ax, links in zip(axes, (2, 3)):
@@ -69,13 +83,9 @@ def workspace_figure(plt, np, tmp, program, out):
         ax.imshow(np.where(edge > 0, 1.0, np.nan), origin="lower", extent=extent, cmap="gray_r", vmin=0, vmax=1,
                   interpolation="nearest")
         base_outline(ax, color="0.3", lw=1.5)
-        ax.set_title(f"{links} links: reachable workspace, base held")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_aspect("equal")
         fig.colorbar(cells, ax=ax, label="km = sqrt(det(J J^T)) [m^2]", shrink=0.8)
-    fig.savefig(out, dpi=110)
-    print(f"wrote {out}")
+        label(ax, f"{links} links: reachable workspace, base held")
+    save(fig, out)
 
 
 def straight_paths_figure(plt, tmp, program, out):
@@ -99,13 +109,8 @@ def straight_paths_figure(plt, tmp, program, out):
                        color=color, zorder=3, label=f"stopped: {stop.replace('_', ' ')} ({len(chosen)})")
     arm(ax, read(start_csv), color="k", lw=2, ms=4, label="arm at the start")
     base_outline(ax, color="k", lw=1.5)
-    ax.set_title("Straight-path workspace, NPS arm, base floating (zero momentum)")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal")
-    ax.legend(loc="lower left", fontsize=8)
-    fig.savefig(out, dpi=110)
-    print(f"wrote {out}")
+    label(ax, "Straight-path workspace, NPS arm, base floating (zero momentum)", "lower left")
+    save(fig, out)
 
 
 def ellipse_figure(plt, tmp, program, out):
@@ -121,13 +126,8 @@ def ellipse_figure(plt, tmp, program, out):
         ax.plot([ex + scale * float(r["x"]) for r in e], [ey + scale * float(r["y"]) for r in e], style,
                 label=f"{kind} ellipse (x {scale} m per unit)")
     base_outline(ax, color="0.3", lw=1.5)
-    ax.set_title("Fixed-base manipulability ellipses of the end-effector")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal")
-    ax.legend(loc="lower right", fontsize=8)
-    fig.savefig(out, dpi=110)
-    print(f"wrote {out}")
+    label(ax, "Fixed-base manipulability ellipses of the end-effector", "lower right")
+    save(fig, out)
 
 
 def main():
