@@ -130,10 +130,11 @@ endif()
 # The analysis program (examples/analysis): each subcommand writes its CSV and summary; a bad
 # joint count exits 2.
 if(TARGET spart-analysis)
-  spart_program_test(spart_analysis_workspace spart-analysis 0 "workspace;--links;2;--samples;181" "area"
-    HEADER "^x,y,km,boundary$" MIN_LINES 1000)
-  spart_program_test(spart_analysis_straight_paths spart-analysis 0 "straight-paths;--directions;8"
-    "0 off path, 0 distance, 0 failed" HEADER "^direction,s,x,y," MIN_LINES 100)
+  # small runs: the sanitizer build runs them at -O0
+  spart_program_test(spart_analysis_workspace spart-analysis 0 "workspace;--links;2;--samples;61;--cell;0.02"
+    "area" HEADER "^x,y,km,boundary$" MIN_LINES 500)
+  spart_program_test(spart_analysis_straight_paths spart-analysis 0 "straight-paths;--directions;3"
+    "0 off path, 0 distance, 0 failed" HEADER "^direction,s,x,y," MIN_LINES 50)
   spart_program_test(spart_analysis_manipulability spart-analysis 0 "manipulability;--links;3;--floating"
     "kinematic  semi-axes" HEADER "^kind,x,y$" MIN_LINES 200)
   spart_program_test(spart_analysis_rejects_wrong_joint_count spart-analysis 2 "manipulability;--links;2;--joints;1"

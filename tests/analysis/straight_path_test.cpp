@@ -73,7 +73,7 @@ TEST(StraightPath, Fixed2RRadiallyInwardStopsAtTheElbowLimit) {
   EXPECT_LT(r.max_deviation, 1e-6);
 }
 
-TEST(StraightPath, DistanceLimitZeroDirectionAndNonPlanarRows) {
+TEST(StraightPath, DistanceLimitZeroDirectionUnfollowedRowAndStartOutsideTheLimits) {
   Fixed2R a;
   auto o = planar(2, a.arm.end_effector.p, false);
   o.max_distance = 0.05;
@@ -88,6 +88,12 @@ TEST(StraightPath, DistanceLimitZeroDirectionAndNonPlanarRows) {
   EXPECT_EQ(r.stop, PathStop::failed);
   EXPECT_EQ(r.distance, 0);
   EXPECT_EQ(end.joint_positions, a.start.joint_positions);
+  auto outside = a.start;
+  outside.joint_positions(1) = 2.1;  // beyond the elbow's 115 deg = 2.007 rad
+  r = paths.run(a.arm.model, a.kin, a.dyn, outside, Eigen::Vector3d(0, 1, 0), end);
+  EXPECT_EQ(r.stop, PathStop::joint_limit);
+  EXPECT_EQ(r.joint, 1);
+  EXPECT_EQ(r.distance, 0);
 }
 
 TEST(StraightPath, CoarseStepsWithoutFeedbackLeaveTheLineAndSaySo) {
@@ -139,8 +145,8 @@ TEST(StraightPath, FloatingNpsArmKeepsZeroMomentumAndAStraightLine) {
   int stops_seen[5] = {0, 0, 0, 0, 0};
   int checked = 0, above_error = 0;
   double worst_reference = 1e300, worst_deviation = 0, worst_early_deviation = 0;
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d d(std::cos(2 * kPi * k / 8), std::sin(2 * kPi * k / 8), 0);
+  for (int k = 0; k < 4; ++k) {  // 3 end at a singularity, 1 at a joint limit
+    const Eigen::Vector3d d(std::cos(kPi / 2 * k), std::sin(kPi / 2 * k), 0);
     std::vector<FloatingBaseState<double, 4>> visited;
     std::vector<std::pair<double, double>> deviations;  // (s, distance from the line)
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -180,7 +186,7 @@ TEST(StraightPath, FloatingNpsArmKeepsZeroMomentumAndAStraightLine) {
       worst_reference = std::min(worst_reference, momentum(arm, check, visited[i], Vector6<double>::Zero(), um_h));
     }
   }
-  EXPECT_GT(checked, 400);
+  EXPECT_GT(checked, 1000);
   EXPECT_EQ(above_error, 0) << "of " << checked;
   EXPECT_GT(worst_reference, 0.1);
   // Off the line: never more than the path tolerance (1e-4 m; a step that would be is

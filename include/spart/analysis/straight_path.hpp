@@ -77,9 +77,10 @@ struct StraightPathResult {
 /// quaternion, r0, qm) is integrated in s by RK4. A step that would break a condition (joint
 /// limit, rate above max_joint_rate, off the line, non-finite) is bisected until the stop is
 /// located; the path ends there, and the result says why.
-/// Cost: about 4 (max_distance or reached length) / step + 4 refinements O(n) evaluations per
-/// path, each a kinematics pass, the base rows of H and one 6x6 solve. Build once; run()
-/// allocates nothing. The start is taken at rest: its velocities are ignored.
+/// Cost: 5 O(n) evaluations per step (4 RK4 stages, each a kinematics pass, the base rows of H
+/// and one 6x6 solve, and the end point's kinematics), and as many per refinement at the stop.
+/// Build once; run() allocates nothing. The start is taken at rest (its velocities are
+/// ignored); a start outside the joint limits stops at once (joint_limit, distance 0).
 template <class Scalar, int N, int NB = N>
 class StraightPath {
  public:
