@@ -1,7 +1,7 @@
 # Host-side code: may use nlohmann-json (and later urdfdom, CLI11). Never part of the core.
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(spart_io STATIC io/robot_json.cpp)
+add_library(spart_io STATIC io/robot_json.cpp io/evaluate.cpp)
 add_library(spart::io ALIAS spart_io)
 set_target_properties(spart_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_include_directories(spart_io PUBLIC
@@ -13,3 +13,16 @@ if(SPART_INSTALL)
   install(DIRECTORY io/include/spart DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 set(SPART_EXPORT_TARGETS ${SPART_EXPORT_TARGETS} spart_io PARENT_SCOPE)
+
+# The `spart` command line (docs/cli.md): CLI11, a Debian package (libcli11-dev).
+find_package(CLI11 2 CONFIG)
+if(CLI11_FOUND)
+  add_executable(spart_cli cli/main.cpp)
+  set_target_properties(spart_cli PROPERTIES OUTPUT_NAME spart)
+  target_link_libraries(spart_cli PRIVATE spart::io CLI11::CLI11 spart_warnings)
+  if(SPART_INSTALL)
+    install(TARGETS spart_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+else()
+  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), the spart command is not built")
+endif()

@@ -78,7 +78,8 @@ if(SPART_TEST_CONSTRAINTS)
   add_executable(spart_no_allocation_test no_allocation/guard.cpp no_allocation/fixed_size_test.cpp
     no_allocation/float_test.cpp no_allocation/runtime_sized_test.cpp)
   target_include_directories(spart_no_allocation_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(spart_no_allocation_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+  # spart::io only for the test-support headers' include paths: no io code is linked in
+  target_link_libraries(spart_no_allocation_test PRIVATE spart::spart spart::io spart_warnings GTest::gtest_main)
   gtest_discover_tests(spart_no_allocation_test DISCOVERY_TIMEOUT 60)
 
   # The core compiles and runs without exceptions and RTTI.
@@ -139,4 +140,13 @@ if(TARGET spart-analysis)
     "kinematic  semi-axes" HEADER "^kind,x,y$" MIN_LINES 200)
   spart_program_test(spart_analysis_rejects_wrong_joint_count spart-analysis 2 "manipulability;--links;2;--joints;1"
     "needs 2 values")
+endif()
+
+# The `spart` command line (src/cli): eval against every SPART reference file, info, errors.
+if(TARGET spart_cli)
+  add_executable(spart_cli_test cli/spart_cli_test.cpp)
+  target_link_libraries(spart_cli_test PRIVATE spart_test_support GTest::gtest_main)
+  target_compile_definitions(spart_cli_test PRIVATE SPART_CLI="$<TARGET_FILE:spart_cli>")
+  add_dependencies(spart_cli_test spart_cli)
+  gtest_discover_tests(spart_cli_test DISCOVERY_TIMEOUT 60)
 endif()

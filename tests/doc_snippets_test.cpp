@@ -31,8 +31,7 @@ TEST(DocSnippets, SimulationMd) {
 TEST(DocSnippets, AnalysisMd) {
 #include "analysis_md_snippet.inc"
   EXPECT_GT(km, 0.0);
-  EXPECT_GT(at_limit, 0);  // 30 of 72 lines end at a joint limit (docs/analysis.md, Fig. 6)
-  EXPECT_LT(at_limit, 8);
+  EXPECT_EQ(at_limit, 1);  // the line along -x; the other three end at a singularity
 }
 
 }  // namespace

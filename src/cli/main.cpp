@@ -1,0 +1,197 @@
+// spart: the command line (docs/cli.md).
+//   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
+//   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
+// MODEL is a SPART robot struct as JSON (the layout of SPART's reference files). Exit status:
+// 0 success, 1 bad input (message on stderr), 2 bad usage.
+#include "spart/io/evaluate.hpp"
+#include "spart/io/robot_json.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int kBadInput = 1;
+
+const char* joint_type(spart::JointType t) {
+  switch (t) {
+    case spart::JointType::revolute: return "revolute";
+    case spart::JointType::prismatic: return "prismatic";
+    case spart::JointType::fixed: return "fixed";
+  }
+  return "unknown";
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/// The model of MODEL, or false with the message printed.
+bool load_model(const std::string& path, spart::io::NamedModel& named) {
+  if (ends_with(path, ".urdf")) {
+    std::fprintf(stderr, "spart: %s: URDF import is not available yet (give a SPART robot .json)\n", path.c_str());
+    return false;
+  }
+  auto loaded = spart::io::robot_from_json_file(path);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "spart: %s: %s\n", path.c_str(), loaded.error.c_str());
+    return false;
+  }
+  for (const std::string& w : loaded.warnings) std::fprintf(stderr, "spart: warning: %s: %s\n", path.c_str(), w.c_str());
+  named = std::move(loaded.value);
+  return true;
+}
+
+/// A JSON number, or null when it is not finite (JSON has no infinity).
+nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json describe(const spart::io::NamedModel& named) {
+  const spart::ModelXd& m = named.model;
+  nlohmann::json bodies = nlohmann::json::array();
+  double mass = 0;
+  for (int b = 0; b < m.num_bodies(); ++b) {
+    const auto& body = m.body(b);
+    const auto k = static_cast<std::size_t>(b);
+    nlohmann::json j = {{"index", b},
+                        {"name", k < named.body_names.size() ? named.body_names[k] : ""},
+                        {"parent", body.parent},
+                        {"mass", body.mass}};
+    mass += body.mass;
+    if (b > 0) {
+      j["joint"] = {{"name", k < named.joint_names.size() ? named.joint_names[k] : ""},
+                    {"type", joint_type(body.joint)},
+                    {"axis", {body.axis.x(), body.axis.y(), body.axis.z()}},
+                    {"coordinate", body.coordinate},
+                    {"limits",
+                     {{"lower", number(body.limits.lower)},
+                      {"upper", number(body.limits.upper)},
+                      {"velocity", number(body.limits.velocity)},
+                      {"effort", number(body.limits.effort)}}}};
+    }
+    bodies.push_back(std::move(j));
+  }
+  nlohmann::json coordinates = nlohmann::json::array();
+  for (int q = 0; q < m.num_coordinates(); ++q)
+    for (int b = 1; b < m.num_bodies(); ++b)
+      if (m.body(b).coordinate == q) coordinates.push_back(named.joint_names.size() > static_cast<std::size_t>(b)
+                                                               ? named.joint_names[static_cast<std::size_t>(b)]
+                                                               : std::to_string(b));
+  return {{"name", named.name},
+          {"links", m.num_links()},
+          {"degrees_of_freedom", {{"base", 6}, {"joints", m.num_coordinates()}, {"total", 6 + m.num_coordinates()}}},
+          {"mass", mass},
+          {"coordinates", coordinates},
+          {"bodies", bodies}};
+}
+
+void print_info(const nlohmann::json& d) {
+  std::printf("%s: %d links, %d joint coordinates (+6 of the base), mass %.6g kg\n",
+              d["name"].get<std::string>().c_str(), d["links"].get<int>(), d["degrees_of_freedom"]["joints"].get<int>(),
+              d["mass"].get<double>());
+  std::printf("%-5s %-20s %-6s %-24s %-9s %-22s %-5s %-11s %s\n", "body", "name", "parent", "joint", "type", "axis",
+              "q", "mass [kg]", "limits (lower upper velocity effort)");
+  for (const auto& b : d["bodies"]) {
+    std::printf("%-5d %-20s %-6d", b["index"].get<int>(), b["name"].get<std::string>().c_str(), b["parent"].get<int>());
+    if (b.contains("joint")) {
+      const auto& j = b["joint"];
+      const auto& a = j["axis"];
+      char axis[64];
+      std::snprintf(axis, sizeof axis, "(%.3g, %.3g, %.3g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+      const int q = j["coordinate"].get<int>();
+      std::printf(" %-24s %-9s %-22s %-5s", j["name"].get<std::string>().c_str(), j["type"].get<std::string>().c_str(),
+                  axis, q < 0 ? "-" : std::to_string(q + 1).c_str());
+    } else {
+      std::printf(" %-24s %-9s %-22s %-5s", "(base)", "", "", "");
+    }
+    std::printf(" %-11.6g", b["mass"].get<double>());
+    if (b.contains("joint")) {
+      for (const char* k : {"lower", "upper", "velocity", "effort"}) {
+        const auto& v = b["joint"]["limits"][k];
+        if (v.is_null())
+          std::printf(" inf");
+        else
+          std::printf(" %g", v.get<double>());
+      }
+    }
+    std::printf("\n");
+  }
+  std::printf("coordinates (qm order):");
+  int k = 1;
+  for (const auto& c : d["coordinates"]) std::printf(" %d:%s", k++, c.get<std::string>().c_str());
+  std::printf("\n");
+}
+
+int info(const std::string& model_path, bool json) {
+  spart::io::NamedModel named;
+  if (!load_model(model_path, named)) return kBadInput;
+  const nlohmann::json d = describe(named);
+  if (json)
+    std::cout << d.dump(2) << "\n";
+  else
+    print_info(d);
+  return 0;
+}
+
+int eval(const std::string& model_path, const std::string& state_path, const std::vector<std::string>& what) {
+  spart::io::NamedModel named;
+  if (!load_model(model_path, named)) return kBadInput;
+  std::ifstream in(state_path);
+  if (!in) {
+    std::fprintf(stderr, "spart: %s: cannot read the state\n", state_path.c_str());
+    return kBadInput;
+  }
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e999)
+    std::fprintf(stderr, "spart: %s: not valid JSON: %s\n", state_path.c_str(), e.what());
+    return kBadInput;
+  }
+  const auto inputs = spart::io::inputs_from_json(state, named.model);
+  if (!inputs.ok()) {
+    std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), inputs.error.c_str());
+    return kBadInput;
+  }
+  const auto out = spart::io::outputs_to_json(spart::io::evaluate(named.model, inputs.value), what);
+  if (!out.ok()) {
+    std::fprintf(stderr, "spart: --what: %s\n", out.error.c_str());
+    return 2;
+  }
+  std::cout << out.value.dump() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"spart: kinematics and dynamics of spacecraft with robotic arms"};
+  app.require_subcommand(1);
+  std::string model;
+  bool json = false;
+  CLI::App* info_cmd = app.add_subcommand("info", "bodies, joints, masses, limits and the order of the coordinates");
+  info_cmd->add_option("MODEL", model, "SPART robot struct (.json)")->required();
+  info_cmd->add_flag("--json", json, "print JSON instead of a table");
+
+  std::string state;
+  std::vector<std::string> what;
+  CLI::App* eval_cmd = app.add_subcommand("eval", "SPART's kinematic and dynamic quantities at one state, as JSON");
+  eval_cmd->add_option("MODEL", model, "SPART robot struct (.json)")->required();
+  eval_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um u0dot umdot wF0 wFm tau0 taum)")
+      ->required();
+  eval_cmd->add_option("--what", what, "only these outputs (comma-separated SPART names)")->delimiter(',');
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {  // --help exits 0; a bad command line exits 2
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (info_cmd->parsed()) return info(model, json);
+  return eval(model, state, what);
+}
