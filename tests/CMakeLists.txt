@@ -140,6 +140,8 @@ if(TARGET spart-analysis)
     "kinematic  semi-axes" HEADER "^kind,x,y$" MIN_LINES 200)
   spart_program_test(spart_analysis_rejects_wrong_joint_count spart-analysis 2 "manipulability;--links;2;--joints;1"
     "needs 2 values")
+  spart_program_test(spart_analysis_rejects_huge_grid spart-analysis 2 "workspace;--links;4;--samples;1000"
+    "at most 1e9 samples")
 endif()
 
 # The `spart` command line (src/cli): eval against every SPART reference file, info, errors.

@@ -55,8 +55,8 @@ int workspace(const WorkspaceOptions& o, const std::string& output) {
   spart::KinematicsData<double, N> kin(arm.model);
   spart::DynamicsData<double, N> dyn(arm.model);
   spart::Manipulability<double, N> manipulability(arm.model, planar_manipulability(N, arm.end_effector.p, o.floating));
-  const int samples = o.samples > 0 ? o.samples : (N == 2 ? 721 : N == 3 ? 181 : 51);
-  const double cell = o.cell > 0 ? o.cell : (N == 2 ? 0.01 : N == 3 ? 0.02 : 0.04);
+  const int samples = o.samples;  // main() fills the defaults and bounds the grid
+  const double cell = o.cell;
   const spart::JointSpaceGrid<double, N> grid(arm.model, samples);
   const double reach = 0.375 + 0.5 * N + cell;  // joint 1 on the base's face, links of 0.5 m
   const int cells = static_cast<int>(std::ceil(2 * reach / cell));
@@ -306,7 +306,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "spart-analysis: --joints needs %d values (one per link), got %zu\n", links, given);
     return true;
   };
-  if (ws->parsed()) return dispatch<RunWorkspace>(wo.links, wo, output);
+  if (ws->parsed()) {  // bounded work and memory: refuse grids no figure needs
+    if (wo.samples == 0) wo.samples = wo.links == 2 ? 721 : wo.links == 3 ? 181 : 51;
+    if (wo.cell == 0) wo.cell = wo.links == 2 ? 0.01 : wo.links == 3 ? 0.02 : 0.04;
+    const double reach = 0.375 + 0.5 * wo.links, cells = std::ceil(2 * reach / wo.cell + 2);
+    if (std::pow(double(wo.samples), wo.links) > 1e9 || cells * cells > 1e8) {
+      std::fprintf(stderr, "spart-analysis: at most 1e9 samples (samples^links) and 1e8 cells\n");
+      return 2;
+    }
+    return dispatch<RunWorkspace>(wo.links, wo, output);
+  }
   if (sp->parsed()) {
     if (sp->get_option("--joints")->count() == 0) po.joints.resize(static_cast<std::size_t>(po.links));
     if (wrong_joints(po.joints.size(), po.links)) return 2;

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,7 +42,7 @@ bool load_model(const std::string& path, spart::io::NamedModel& named) {
   }
   auto loaded = spart::io::robot_from_json_file(path);
   if (!loaded.ok()) {
-    std::fprintf(stderr, "spart: %s: %s\n", path.c_str(), loaded.error.c_str());
+    std::fprintf(stderr, "spart: %s\n", loaded.error.c_str());  // the error names the file
     return false;
   }
   for (const std::string& w : loaded.warnings) std::fprintf(stderr, "spart: warning: %s: %s\n", path.c_str(), w.c_str());
@@ -140,6 +141,11 @@ int info(const std::string& model_path, bool json) {
 }
 
 int eval(const std::string& model_path, const std::string& state_path, const std::vector<std::string>& what) {
+  for (const std::string& key : what)  // a usage error, found before any input is read
+    if (std::find(spart::io::output_keys().begin(), spart::io::output_keys().end(), key) == spart::io::output_keys().end()) {
+      std::fprintf(stderr, "spart: --what: unknown output '%s'\n", key.c_str());
+      return 2;
+    }
   spart::io::NamedModel named;
   if (!load_model(model_path, named)) return kBadInput;
   std::ifstream in(state_path);

@@ -46,13 +46,12 @@ TEST(StraightPath, Fixed2RRadiallyOutwardStopsAtTheStretchedOutSingularity) {
   // Radially, |dq2/ds| = r / (l1 l2 |sin q2|) (from dr/dq2 = -l1 l2 sin q2 / r), so the rate
   // bound B = 100 rad/m stops the path at |sin q2| = r / (l1 l2 B) = 0.04, where
   // r = 1 - q2^2 / 8 = 1 - 2e-4 to first order: within 3e-4 of full stretch, not past it.
-  const double q2 = end.joint_positions(1);
-  EXPECT_LT(std::abs(q2), 0.05);
-  EXPECT_GT(std::abs(q2), 0.03);
+  const double q2 = end.joint_positions(1);  // started at +90 deg: still positive, not flipped through 0
+  EXPECT_LT(q2, 0.05);
+  EXPECT_GT(q2, 0.03);
   EXPECT_NEAR(a.radius(r.end), 2 * kL, 3e-4);
-  EXPECT_LT(a.radius(r.end), 2 * kL);
   EXPECT_NEAR(r.distance, a.radius(r.end) - std::sqrt(0.5), 1e-9);  // started at r = 0.5 sqrt 2
-  EXPECT_LT(r.max_deviation, 1e-5);  // 1.2e-6 measured: the last steps at rates near 100 rad/m
+  EXPECT_LT(r.max_deviation, 1e-12);  // 3e-16 measured: across a radial line RK4 errs by round-off only
   EXPECT_NEAR(end.joint_positions(0), kPi / 4, 0.03);  // the stretched arm points along the line
 }
 
@@ -70,7 +69,7 @@ TEST(StraightPath, Fixed2RRadiallyInwardStopsAtTheElbowLimit) {
   const double r_limit = std::sqrt(2 * kL * kL * (1 + std::cos(limit)));
   EXPECT_NEAR(a.radius(r.end), r_limit, 1e-9);
   EXPECT_NEAR(r.distance, std::sqrt(0.5) - r_limit, 1e-9);
-  EXPECT_LT(r.max_deviation, 1e-6);
+  EXPECT_LT(r.max_deviation, 1e-12) << r.max_deviation;  // 2e-16 measured, as outward
 }
 
 TEST(StraightPath, DistanceLimitZeroDirectionUnfollowedRowAndStartOutsideTheLimits) {
@@ -94,6 +93,10 @@ TEST(StraightPath, DistanceLimitZeroDirectionUnfollowedRowAndStartOutsideTheLimi
   EXPECT_EQ(r.stop, PathStop::joint_limit);
   EXPECT_EQ(r.joint, 1);
   EXPECT_EQ(r.distance, 0);
+  auto still = o;
+  still.step = 0;  // would never advance: refused
+  StraightPath<double, 2> stuck(a.arm.model, still);
+  EXPECT_EQ(stuck.run(a.arm.model, a.kin, a.dyn, a.start, Eigen::Vector3d(0, 1, 0), end).stop, PathStop::failed);
 }
 
 TEST(StraightPath, CoarseStepsWithoutFeedbackLeaveTheLineAndSaySo) {
@@ -195,8 +198,8 @@ TEST(StraightPath, FloatingNpsArmKeepsZeroMomentumAndAStraightLine) {
   // the rates approach 100 rad/m and the error grows to 1e-6 m.
   EXPECT_LE(worst_deviation, paths.options().path_tolerance);
   EXPECT_LT(worst_early_deviation, 1e-8);
-  EXPECT_EQ(stops_seen[static_cast<int>(PathStop::off_path)], 0);
-  EXPECT_GT(stops_seen[static_cast<int>(PathStop::joint_limit)] + stops_seen[static_cast<int>(PathStop::singularity)], 0);
+  EXPECT_EQ(stops_seen[static_cast<int>(PathStop::singularity)], 3);
+  EXPECT_EQ(stops_seen[static_cast<int>(PathStop::joint_limit)], 1);
 }
 
 TEST(StraightPath, FloatingBaseRecoilsAndTheLineEndsElsewhere) {

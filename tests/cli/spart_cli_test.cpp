@@ -147,6 +147,13 @@ TEST(SpartCli, ExitStatusOfBadInputAndBadUsage) {
   const ProgramRun what = spart("eval '" + reference_file("SC_3DoF") + "' --state '" + state + "' --what H0,Hx");
   EXPECT_EQ(what.status, 2);
   EXPECT_NE(what.err.find("unknown output 'Hx'"), std::string::npos) << what.err;
+  // a usage error even when the state is bad too
+  const std::string bad = write_temp("bad_and_what.json", R"({"qm": [1]})");
+  EXPECT_EQ(spart("eval '" + reference_file("SC_3DoF") + "' --state '" + bad + "' --what Hx").status, 2);
+  // the model's file is named once
+  const std::string garbage = write_temp("garbage2.json", "{robot");
+  const ProgramRun g = spart("info '" + garbage + "'");
+  EXPECT_EQ(g.err.find(garbage), g.err.rfind(garbage)) << g.err;
   EXPECT_EQ(spart("info --help").status, 0);
 }
 

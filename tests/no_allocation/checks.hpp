@@ -212,7 +212,7 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   }
   // analysis: a short straight path (a stop or the distance; either way a run with its bisection)
   const auto path = paths.run(model, kin, dyn, path_start, spart::Vector3<Scalar>(Scalar(1), Scalar(0), Scalar(0)), path_end);
-  ok = path.steps >= 0 && path_end.joint_positions.allFinite() && ok;
+  ok = path.stop != spart::PathStop::failed && path.steps > 0 && path_end.joint_positions.allFinite() && ok;
   volatile Scalar sink = spart::linear_momentum(model, kin).sum() + spart::kinetic_energy(model, kin) +
                          spart::angular_momentum(model, kin, spart::center_of_mass(model, kin)).sum() +
                          dyn.composite[0].matrix().sum() + H.sum() + C.sum();

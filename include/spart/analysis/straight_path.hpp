@@ -109,7 +109,9 @@ class StraightPath {
 
   /// One path from `start` along `direction` (inertial; normalized here). `end` receives the
   /// final configuration (velocities zero). visit(s, state, point, kin) is called at the start
-  /// and after every accepted step (kin holds that state's kinematics).
+  /// and after every accepted step; kin holds that state's poses (forward_kinematics only:
+  /// call link_inertias and velocities on a copy for more). A zero or non-finite direction, or
+  /// a step that is not positive, fails at once.
   template <class DD, class Visitor>
   Result run(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin, DynamicsData<Scalar, N, NB>& dyn,
              const State& start, const Eigen::MatrixBase<DD>& direction, State& end, Visitor&& visit) noexcept {
@@ -120,7 +122,7 @@ class StraightPath {
     end.base_attitude.normalize();
     const Vector3<Scalar> masked = options_.rows.asDiagonal() * Vector3<Scalar>(direction);
     const Scalar length = masked.norm();
-    if (!(length > Scalar(0)) || !std::isfinite(static_cast<double>(length))) return result;
+    if (!(length > Scalar(0)) || !(Eigen::numext::isfinite)(length) || !(options_.step > Scalar(0))) return result;
     direction_ = masked / length;
     origin_ = point(model, kin, end);
     result.start = origin_;
@@ -237,7 +239,7 @@ class StraightPath {
       rate.base_velocity.setZero();
     rate.base_acceleration.setZero();
     rate.joint_accelerations.setZero();
-    if (!rate.joint_rates.allFinite() || !rate.base_velocity.allFinite()) {
+    if (!rmrc_.ok() || !rate.joint_rates.allFinite() || !rate.base_velocity.allFinite()) {
       failed_ = true;
       rate.joint_rates.setZero();  // keep the trial finite; failed_ rejects it
       rate.base_velocity.setZero();

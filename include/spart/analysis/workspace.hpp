@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace spart {
@@ -27,16 +28,18 @@ class JointSpaceGrid {
       const Body<Scalar>& body = model.body(b);
       if (body.coordinate < 0) continue;
       const int j = body.coordinate;
-      const bool limited = std::isfinite(body.limits.lower) && std::isfinite(body.limits.upper);
+      const bool limited = (Eigen::numext::isfinite)(body.limits.lower) && (Eigen::numext::isfinite)(body.limits.upper);
       lower_(j) = limited ? body.limits.lower : -pi;
       const Scalar span = limited ? body.limits.upper - body.limits.lower : Scalar(2) * pi;
       step_(j) = span / Scalar(limited ? samples_ - 1 : samples_);
     }
-    count_ = 1;
-    for (int j = 0; j < nq; ++j) count_ *= samples_;
+    count_ = 1;  // saturates rather than overflows: a grid that large is not swept anyway
+    for (int j = 0; j < nq; ++j)
+      count_ = count_ > std::numeric_limits<long long>::max() / samples_ ? std::numeric_limits<long long>::max()
+                                                                        : count_ * samples_;
   }
 
-  /// Number of samples, samples^n.
+  /// Number of samples, samples^n (saturated at the largest long long).
   long long size() const noexcept { return count_; }
   int samples_per_joint() const noexcept { return samples_; }
 

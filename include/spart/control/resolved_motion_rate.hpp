@@ -53,7 +53,7 @@ class ResolvedMotionRate {
                                        const Eigen::MatrixBase<DP>& momentum) noexcept {
     const auto k = static_cast<std::size_t>(options_.body);
     const Vector3<Scalar> p = kin.r[k] + kin.R[k] * options_.point;
-    map_.update(model, kin, dyn, options_.body, p);
+    map_ok_ = map_.update(model, kin, dyn, options_.body, p);
     Vector6<Scalar> error = desired_twist;
     if (options_.floating_base) error.noalias() -= map_.J0() * map_.base_drift(momentum);
     const Matrix6N<Scalar, N>& J = options_.floating_base ? map_.generalized() : map_.Jm();
@@ -73,6 +73,8 @@ class ResolvedMotionRate {
   }
 
   const Options& options() const noexcept { return options_; }
+  /// false when the last call's H0 was not positive definite (its rates are then unreliable).
+  bool ok() const noexcept { return map_ok_; }
   /// The map of the last call (J0, Jm, J*, H0, H0m).
   const FloatingBaseJacobian<Scalar, N, NB>& map() const noexcept { return map_; }
 
@@ -81,6 +83,7 @@ class ResolvedMotionRate {
   FloatingBaseJacobian<Scalar, N, NB> map_;
   Matrix6N<Scalar, N> A_;
   VectorN<Scalar, N> rates_;
+  bool map_ok_ = true;
 };
 
 }  // namespace spart
