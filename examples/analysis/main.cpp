@@ -71,10 +71,10 @@ int workspace(const WorkspaceOptions& o, const std::string& output) {
     spart::link_inertias(arm.model, kin);
     const Eigen::Vector3d p = spart::point_on_body(kin, N, arm.end_effector.p);
     const double km = manipulability.kinematic(arm.model, kin, dyn).measure;
-    if (!occupied.mark(p.x(), p.y())) continue;
-    const auto i = static_cast<std::size_t>(std::floor((p.x() + reach) / cell));
-    const auto j = static_cast<std::size_t>(std::floor((p.y() + reach) / cell));
-    double& b = best[j * static_cast<std::size_t>(cells) + i];
+    int i = 0, j = 0;
+    if (!occupied.cell_of(p.x(), p.y(), i, j)) continue;
+    occupied.mark(p.x(), p.y());
+    double& b = best[static_cast<std::size_t>(j) * static_cast<std::size_t>(cells) + static_cast<std::size_t>(i)];
     b = std::max(b, km);
     if (km > km_max) {
       km_max = km;

@@ -94,5 +94,20 @@ TEST(Workspace, GridIsDeterministicAndBounded) {
   EXPECT_EQ(cells.count(), 1);
 }
 
+TEST(Workspace, OccupancyGridCellOfCentresAndOutside) {
+  OccupancyGrid<double> g(-1.0, 2.0, 0.25, 8, 4);
+  int i = -1, j = -1;
+  for (int ci = 0; ci < g.nx(); ++ci)
+    for (int cj = 0; cj < g.ny(); ++cj) {
+      ASSERT_TRUE(g.cell_of(g.x(ci), g.y(cj), i, j));
+      EXPECT_EQ(i, ci);
+      EXPECT_EQ(j, cj);
+    }
+  EXPECT_FALSE(g.cell_of(-1.01, 2.1, i, j));  // left of x0
+  EXPECT_FALSE(g.cell_of(0.0, 3.0, i, j));    // y0 + ny h is outside
+  EXPECT_FALSE(g.cell_of(std::nan(""), 2.1, i, j));
+  EXPECT_EQ(g.count(), 0);  // cell_of marks nothing
+}
+
 }  // namespace
 }  // namespace spart::test

@@ -73,12 +73,20 @@ class OccupancyGrid {
   Scalar x(int i) const noexcept { return x0_ + (Scalar(i) + Scalar(0.5)) * cell_; }
   Scalar y(int j) const noexcept { return y0_ + (Scalar(j) + Scalar(0.5)) * cell_; }
 
-  /// Marks the cell holding (x, y); false when the point is outside the grid (or not finite).
-  bool mark(Scalar x, Scalar y) noexcept {
+  /// The cell (i, j) holding (x, y); false when the point is outside the grid (or not finite).
+  bool cell_of(Scalar x, Scalar y, int& i, int& j) const noexcept {
     using std::floor;
     const Scalar fi = floor((x - x0_) / cell_), fj = floor((y - y0_) / cell_);
     if (!(fi >= Scalar(0) && fj >= Scalar(0) && fi < Scalar(nx_) && fj < Scalar(ny_))) return false;
-    cells_[index(static_cast<int>(fi), static_cast<int>(fj))] = 1;
+    i = static_cast<int>(fi);
+    j = static_cast<int>(fj);
+    return true;
+  }
+  /// Marks the cell holding (x, y); false when the point is outside the grid (or not finite).
+  bool mark(Scalar x, Scalar y) noexcept {
+    int i = 0, j = 0;
+    if (!cell_of(x, y, i, j)) return false;
+    cells_[index(i, j)] = 1;
     return true;
   }
   bool occupied(int i, int j) const noexcept {
