@@ -1,6 +1,6 @@
 # Shared by scripts/test and scripts/demo: install what is missing, configure, build.
 # Debian packages the build needs (Debian 12 names).
-SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev)
+SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev)
 
 spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 

@@ -1,13 +1,18 @@
-# Host-side code: may use nlohmann-json (and later urdfdom, CLI11). Never part of the core.
+# Host-side code: may use nlohmann-json, urdfdom, CLI11. Never part of the core.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(urdfdom CONFIG)
+if(NOT urdfdom_FOUND)
+  message(FATAL_ERROR "spart: urdfdom not found (Debian: liburdfdom-dev); or configure with -DSPART_BUILD_TOOLS=OFF")
+endif()
 
-add_library(spart_io STATIC io/robot_json.cpp io/evaluate.cpp)
+add_library(spart_io STATIC io/robot_json.cpp io/evaluate.cpp io/urdf.cpp io/load.cpp io/codegen.cpp)
 add_library(spart::io ALIAS spart_io)
 set_target_properties(spart_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_include_directories(spart_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(spart_io PUBLIC spart::spart nlohmann_json::nlohmann_json PRIVATE $<BUILD_INTERFACE:spart_warnings>)
+target_link_libraries(spart_io PUBLIC spart::spart nlohmann_json::nlohmann_json
+  PRIVATE urdfdom::urdfdom_model $<BUILD_INTERFACE:spart_warnings>)
 
 if(SPART_INSTALL)
   install(DIRECTORY io/include/spart DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

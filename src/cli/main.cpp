@@ -1,10 +1,12 @@
 // spart: the command line (docs/cli.md).
 //   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
 //   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
-// MODEL is a SPART robot struct as JSON (the layout of SPART's reference files). Exit status:
-// 0 success, 1 bad input (message on stderr), 2 bad usage.
+//   spart codegen MODEL --name NAME -o FILE.hpp      a header that builds the fixed-size model
+// MODEL is a URDF file (.urdf, docs/urdf.md) or a SPART robot struct as JSON (the layout of
+// SPART's reference files). Exit status: 0 success, 1 bad input (message on stderr), 2 bad usage.
+#include "spart/io/codegen.hpp"
 #include "spart/io/evaluate.hpp"
-#include "spart/io/robot_json.hpp"
+#include "spart/io/load.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -30,22 +33,17 @@ const char* joint_type(spart::JointType t) {
   return "unknown";
 }
 
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 /// The model of MODEL, or false with the message printed.
-bool load_model(const std::string& path, spart::io::NamedModel& named) {
-  if (ends_with(path, ".urdf")) {
-    std::fprintf(stderr, "spart: %s: URDF import is not available yet (give a SPART robot .json)\n", path.c_str());
-    return false;
-  }
-  auto loaded = spart::io::robot_from_json_file(path);
+bool quiet = false;  // --quiet: no warnings
+
+bool load_model(const std::string& path, const spart::io::UrdfOptions& options, spart::io::NamedModel& named) {
+  auto loaded = spart::io::load_model_file(path, options);
   if (!loaded.ok()) {
     std::fprintf(stderr, "spart: %s\n", loaded.error.c_str());  // the error names the file
     return false;
   }
-  for (const std::string& w : loaded.warnings) std::fprintf(stderr, "spart: warning: %s: %s\n", path.c_str(), w.c_str());
+  if (!quiet)
+    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "spart: warning: %s: %s\n", path.c_str(), w.c_str());
   named = std::move(loaded.value);
   return true;
 }
@@ -116,7 +114,7 @@ void print_info(const nlohmann::json& d) {
       for (const char* k : {"lower", "upper", "velocity", "effort"}) {
         const auto& v = b["joint"]["limits"][k];
         if (v.is_null())
-          std::printf(" inf");
+          std::printf(std::string(k) == "lower" ? " -inf" : " inf");
         else
           std::printf(" %g", v.get<double>());
       }
@@ -129,9 +127,9 @@ void print_info(const nlohmann::json& d) {
   std::printf("\n");
 }
 
-int info(const std::string& model_path, bool json) {
+int info(const std::string& model_path, const spart::io::UrdfOptions& options, bool json) {
   spart::io::NamedModel named;
-  if (!load_model(model_path, named)) return kBadInput;
+  if (!load_model(model_path, options, named)) return kBadInput;
   const nlohmann::json d = describe(named);
   if (json)
     std::cout << d.dump(2) << "\n";
@@ -140,14 +138,15 @@ int info(const std::string& model_path, bool json) {
   return 0;
 }
 
-int eval(const std::string& model_path, const std::string& state_path, const std::vector<std::string>& what) {
+int eval(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path,
+         const std::vector<std::string>& what) {
   for (const std::string& key : what)  // a usage error, found before any input is read
     if (std::find(spart::io::output_keys().begin(), spart::io::output_keys().end(), key) == spart::io::output_keys().end()) {
       std::fprintf(stderr, "spart: --what: unknown output '%s'\n", key.c_str());
       return 2;
     }
   spart::io::NamedModel named;
-  if (!load_model(model_path, named)) return kBadInput;
+  if (!load_model(model_path, options, named)) return kBadInput;
   std::ifstream in(state_path);
   if (!in) {
     std::fprintf(stderr, "spart: %s: cannot read the state\n", state_path.c_str());
@@ -174,6 +173,39 @@ int eval(const std::string& model_path, const std::string& state_path, const std
   return 0;
 }
 
+int codegen(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& name,
+            const std::string& output) {
+  if (!spart::io::is_cpp_identifier(name)) {
+    std::fprintf(stderr, "spart: --name: '%s' is not a C++ identifier (it names the generated namespace)\n", name.c_str());
+    return 2;
+  }
+  spart::io::NamedModel named;
+  if (!load_model(model_path, options, named)) return kBadInput;
+  const std::string source = std::filesystem::path(model_path).filename().string();
+  const std::string header = spart::io::generate_model_header(named, name, source);
+  if (output == "-") {
+    std::cout << header;
+    return 0;
+  }
+  const std::string temporary = output + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << header;
+    if (!out.flush()) {
+      std::fprintf(stderr, "spart: %s: cannot write\n", output.c_str());
+      return kBadInput;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, output, ec);  // a reader never sees half a header
+  if (ec) {
+    std::fprintf(stderr, "spart: %s: cannot write: %s\n", output.c_str(), ec.message().c_str());
+    std::filesystem::remove(temporary, ec);
+    return kBadInput;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,23 +213,42 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string model;
   bool json = false;
+  spart::io::UrdfOptions urdf;
+  const std::string model_help = "URDF file (.urdf) or SPART robot struct (.json)";
+  const std::string spart_inertia_help =
+      "accept the mass properties SPART accepts (positive semi-definite inertia, e.g. planar bodies with only "
+      "I_zz; inertia on massless links), with a warning for each";
   CLI::App* info_cmd = app.add_subcommand("info", "bodies, joints, masses, limits and the order of the coordinates");
-  info_cmd->add_option("MODEL", model, "SPART robot struct (.json)")->required();
+  info_cmd->add_option("MODEL", model, model_help)->required();
   info_cmd->add_flag("--json", json, "print JSON instead of a table");
+  info_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  info_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
   std::string state;
   std::vector<std::string> what;
   CLI::App* eval_cmd = app.add_subcommand("eval", "SPART's kinematic and dynamic quantities at one state, as JSON");
-  eval_cmd->add_option("MODEL", model, "SPART robot struct (.json)")->required();
+  eval_cmd->add_option("MODEL", model, model_help)->required();
   eval_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um u0dot umdot wF0 wFm tau0 taum)")
       ->required();
   eval_cmd->add_option("--what", what, "only these outputs (comma-separated SPART names)")->delimiter(',');
+  eval_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  eval_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
+
+  std::string name, output;
+  CLI::App* codegen_cmd =
+      app.add_subcommand("codegen", "write a C++ header that builds the fixed-size model (no parsing at run time)");
+  codegen_cmd->add_option("MODEL", model, model_help)->required();
+  codegen_cmd->add_option("--name", name, "C++ namespace of the generated model")->required();
+  codegen_cmd->add_option("-o,--output", output, "header to write ('-' for standard output)")->required();
+  codegen_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  codegen_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {  // --help exits 0; a bad command line exits 2
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (info_cmd->parsed()) return info(model, json);
-  return eval(model, state, what);
+  if (info_cmd->parsed()) return info(model, urdf, json);
+  if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
+  return eval(model, urdf, state, what);
 }

@@ -50,6 +50,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 std::string reference_file(const std::string& name) { return reference_dir() + "/" + name + ".json"; }
+std::string urdf_file(const std::string& name) { return std::string(SPART_TEST_DATA_DIR) + "/models/" + name + ".urdf"; }
 
 TEST(SpartEval, EveryReferenceStateMatchesSpart) {
   const std::vector<std::string> keys = {"RJ",  "RL",   "rJ",       "rL",       "e",    "g",    "t0",       "tL",
@@ -137,9 +138,11 @@ TEST(SpartCli, InfoListsBodiesJointsAndCoordinates) {
 TEST(SpartCli, ExitStatusOfBadInputAndBadUsage) {
   EXPECT_EQ(spart("info /no/such/file.json").status, 1);
   EXPECT_EQ(spart("info '" + write_temp("garbage.json", "{robot") + "'").status, 1);
-  const ProgramRun urdf = spart("info '" + write_temp("arm.urdf", "<robot/>") + "'");
+  const std::string empty_robot = write_temp("arm.urdf", "<robot name=\"r\"/>");
+  const ProgramRun urdf = spart("info '" + empty_robot + "'");
   EXPECT_EQ(urdf.status, 1);
-  EXPECT_NE(urdf.err.find("URDF"), std::string::npos);
+  EXPECT_NE(urdf.err.find(empty_robot + ": "), std::string::npos) << urdf.err;
+  EXPECT_EQ(spart("info '" + write_temp("arm.txt", "") + "'").status, 1);  // unknown format
   EXPECT_EQ(spart("").status, 2);
   EXPECT_EQ(spart("frobnicate").status, 2);
   EXPECT_EQ(spart("eval '" + reference_file("SC_3DoF") + "'").status, 2);  // --state is required
@@ -155,6 +158,61 @@ TEST(SpartCli, ExitStatusOfBadInputAndBadUsage) {
   const ProgramRun g = spart("info '" + garbage + "'");
   EXPECT_EQ(g.err.find(garbage), g.err.rfind(garbage)) << g.err;
   EXPECT_EQ(spart("info --help").status, 0);
+}
+
+/// The URDF route from the command line: SPART's URDF models give SPART's numbers.
+TEST(SpartEval, UrdfModelsMatchSpart) {
+  for (const std::string name : {"SC_3DoF", "kuka_iiwa", "ManiSat_2Arm_2_2"}) {
+    const ReferenceFile f = load_reference(name);
+    const auto& st = f.json["states"][0];
+    const std::string state = write_temp(name + "_urdf.json", st["inputs"].dump());
+    const ProgramRun r = spart("eval --spart-inertia --quiet '" + urdf_file(name) + "' --state '" + state + "' --what H0,Hm,N,umdot_FD");
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+    const nlohmann::json out = nlohmann::json::parse(r.out);
+    for (const char* key : {"H0", "Hm", "N", "umdot_FD"})
+      SPART_EXPECT_NEAR_REL(matrix(out[key]), matrix(st["outputs"][key]), 1e-9, name + " " + key);
+  }
+  // Without --spart-inertia SPART's planar model is refused, naming the body and the way out.
+  const ProgramRun strict = spart("info '" + urdf_file("ManiSat_2Arm_2_2") + "'");
+  EXPECT_EQ(strict.status, 1);
+  EXPECT_NE(strict.err.find("base link 'Base-Spacecraft' (body 0): inertia"), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find("--spart-inertia"), std::string::npos) << strict.err;
+}
+
+TEST(SpartCli, InfoOfAUrdf) {
+  const ProgramRun r = spart("info '" + urdf_file("SC_3DoF") + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Chaser: 5 links, 3 joint coordinates"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("coordinates (qm order): 1:Joint_1 2:Joint_2 3:Joint_3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" -inf inf inf inf"), std::string::npos) << r.out;  // SPART's joints have no <limit>
+  EXPECT_NE(r.err.find("warning: "), std::string::npos);  // ... and say so
+  const ProgramRun kuka = spart("info --json --spart-inertia '" + urdf_file("kuka_iiwa") + "'");
+  ASSERT_EQ(kuka.status, 0) << kuka.err;
+  const nlohmann::json d = nlohmann::json::parse(kuka.out);
+  EXPECT_DOUBLE_EQ(d["bodies"][1]["joint"]["limits"]["upper"].get<double>(), 2.96705972839);  // the URDF text
+  EXPECT_DOUBLE_EQ(d["bodies"][1]["joint"]["limits"]["effort"].get<double>(), 300);
+}
+
+TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
+  const std::string out = write_temp("chaser_model.hpp", "");
+  const ProgramRun r = spart("codegen '" + urdf_file("SC_3DoF") + "' --name chaser -o '" + out + "' --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string header = read_file(out);
+  EXPECT_NE(header.find("namespace chaser {"), std::string::npos);
+  EXPECT_NE(header.find("using Model = spart::Model<Scalar, num_coordinates, num_links>;"), std::string::npos);
+  EXPECT_NE(header.find("inline constexpr int num_coordinates = 3;"), std::string::npos);
+  const ProgramRun to_stdout = spart("codegen '" + urdf_file("SC_3DoF") + "' --name chaser -o - --quiet");
+  EXPECT_EQ(to_stdout.out, header);
+  for (const char* bad : {"2fast", "class", "a-b", "spart"}) {
+    const ProgramRun b = spart("codegen '" + urdf_file("SC_3DoF") + "' --name '" + bad + "' -o -");
+    EXPECT_EQ(b.status, 2) << bad;
+    EXPECT_NE(b.err.find("not a C++ identifier"), std::string::npos) << b.err;
+  }
+  EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' -o -").status, 2);  // --name is required
+  EXPECT_EQ(spart("codegen /no/such.urdf --name x -o -").status, 1);
+  EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' --name x -o /no/such/dir/x.hpp --quiet").status, 1);
+  EXPECT_EQ(spart("codegen --help").status, 0);
 }
 
 }  // namespace

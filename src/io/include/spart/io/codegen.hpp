@@ -1,0 +1,21 @@
+// spart/io/codegen.hpp - C++ headers that build a loaded model at fixed sizes (host side).
+#pragma once
+
+#include "spart/io/robot_json.hpp"  // NamedModel
+
+#include <string>
+
+namespace spart::io {
+
+/// True when `name` can name the generated namespace (a C++ identifier, not a keyword).
+bool is_cpp_identifier(const std::string& name);
+
+/// A self-contained header defining, in `namespace <name>`:
+///   num_coordinates, num_links; `template <class Scalar = double> using Model` (the
+///   fixed-size spart::Model); `make_model<Scalar>()` (no parsing, no allocation);
+///   body_names, joint_names (index = body) and coordinate_names (qm order).
+/// Numbers are written with 17 significant digits: a double model is bit-identical to
+/// `named.model`. `source` is recorded in the header's first comment.
+std::string generate_model_header(const NamedModel& named, const std::string& name, const std::string& source);
+
+}  // namespace spart::io

@@ -1,0 +1,35 @@
+// spart/io/urdf.hpp - models from URDF (urdfdom), numbered as SPART's urdf2robot (host side).
+//
+// The root link is the base spacecraft. Bodies are numbered depth-first in pre-order from
+// the base, the children of a link in the document order of their joints; joint
+// coordinates follow the same order. What is supported and every error: docs/urdf.md.
+#pragma once
+
+#include "spart/io/robot_json.hpp"  // NamedModel, Loaded
+
+#include <cstddef>
+#include <string>
+
+namespace spart::io {
+
+/// How a URDF is read.
+struct UrdfOptions {
+  /// Guards applied before any XML parser sees the input (urdfdom's parser recurses once
+  /// per nesting level and holds the whole document in memory).
+  std::size_t max_bytes = std::size_t(256) << 20;  ///< larger input is refused (256 MiB)
+  int max_depth = 64;                               ///< element nesting (a URDF needs about 6)
+  /// Mass properties: by default a massive link needs a positive-definite inertia that
+  /// satisfies the triangle inequality and a massless link no inertia. SPART's own models
+  /// break this (planar bodies with only I_zz, inertia on massless links); with
+  /// `spart_mass_properties` they load as SPART loads them (positive semi-definite is
+  /// enough) and each such body gets a warning.
+  bool spart_mass_properties = false;
+};
+
+/// Read a URDF document held in memory. Every problem gives a message naming the element
+/// (link or joint); warnings say what was accepted but is worth a look.
+Loaded<NamedModel> model_from_urdf_string(const std::string& xml, const UrdfOptions& options = {});
+/// Same from a file; only a regular file is read (not a directory, pipe or device).
+Loaded<NamedModel> model_from_urdf_file(const std::string& path, const UrdfOptions& options = {});
+
+}  // namespace spart::io
