@@ -7,6 +7,7 @@ include(CMakePackageConfigHelpers)
 option(SPART_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPART_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(SPART_BUILD_TOOLS "Build the host tools and libraries in src/ (JSON import, CLI)" ${PROJECT_IS_TOP_LEVEL})
+option(SPART_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
 option(SPART_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,6 +37,10 @@ endif()
 if(SPART_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SPART_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install and package config ------------------------------------------------------------

@@ -2,6 +2,9 @@
 # Debian packages the build needs (Debian 12 names).
 SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev)
 
+# The fuzzers (tests/fuzz): clang with libFuzzer and the sanitizer runtimes.
+SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
 spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
 # Install the packages that are missing; when not root, say exactly which ones.

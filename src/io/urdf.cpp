@@ -3,9 +3,10 @@
 // Steps: guard the input (regular file, size, nesting depth) before any parser sees it;
 // read the document with TinyXML (urdfdom's own parser) for what urdfdom drops: the
 // document order of joints (urdf2robot numbers children in that order) and the <axis> of
-// fixed joints (SPART reports it in `e`); give revolute/prismatic joints without <limit>
-// (SPART's models) an explicit unlimited one; parse with urdfdom while capturing its log
-// (it logs and skips some bad numbers); then check the tree and the physics ourselves.
+// fixed joints (SPART reports it in `e`); check on it that the joints form a tree; give
+// revolute/prismatic joints without <limit> (SPART's models) a placeholder one; parse with
+// urdfdom while capturing its log (it logs and goes on after some errors); then number the
+// bodies and check the physics ourselves.
 #include "spart/io/urdf.hpp"
 
 #include "spart/model/validate.hpp"
@@ -110,6 +111,44 @@ struct DocumentFacts {
   std::set<std::string> unlimited;                   ///< revolute/prismatic given no <limit>
 };
 
+/// Each link has at most one parent joint and the parent relation has no loop. Checked on the
+/// document before urdfdom sees it: urdfdom keeps the last parent silently, and a loop makes
+/// its links own each other (shared pointers) so that they are never freed.
+void check_tree(const TiXmlElement& robot) {
+  std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
+  for (const TiXmlElement* j = robot.FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    const char* name = j->Attribute("name");
+    if (!name || !p || !c || !p->Attribute("link") || !c->Attribute("link")) continue;  // urdfdom reports these
+    const std::string parent = p->Attribute("link"), child = c->Attribute("link");
+    if (parent == child) throw UrdfError{"joint " + in_quotes(name) + " connects link " + in_quotes(child) + " to itself"};
+    auto [it, inserted] = joint_of.emplace(child, name);
+    if (!inserted)
+      throw UrdfError{"link " + in_quotes(child) + " has two parent joints: " + in_quotes(it->second) + " and " +
+                      in_quotes(name) + " (a URDF is a tree)"};
+    parent_of.emplace(child, parent);
+  }
+  // Walk up from every link; a walk that meets its own path has found a loop. O(links).
+  std::map<std::string, int> state;  // 1: on the current walk, 2: leads to a root
+  for (const auto& start : parent_of) {
+    std::vector<const std::string*> path;
+    const std::string* link = &start.first;
+    for (;;) {
+      int& s = state[*link];
+      if (s == 2) break;
+      if (s == 1) throw UrdfError{"the joints form a loop through link " + in_quotes(*link) + " (joint " +
+                                  in_quotes(joint_of.at(*link)) + ")"};
+      s = 1;
+      path.push_back(link);
+      auto up = parent_of.find(*link);
+      if (up == parent_of.end()) break;
+      link = &up->second;
+    }
+    for (const std::string* l : path) state[*l] = 2;
+  }
+}
+
 /// Parse with TinyXML, note the facts above, add the missing <limit> elements and print the
 /// document again for urdfdom.
 std::string prepare(const std::string& xml, DocumentFacts& facts) {
@@ -148,6 +187,7 @@ std::string prepare(const std::string& xml, DocumentFacts& facts) {
       facts.unlimited.insert(name);
     }
   }
+  check_tree(*robot);
   TiXmlPrinter printer;
   doc.Accept(&printer);
   return printer.CStr();
@@ -192,14 +232,6 @@ struct ModelRelease {
 };
 
 NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, std::vector<std::string>& warnings) {
-  // Each link has at most one parent joint (urdfdom keeps the last one silently).
-  std::map<std::string, const urdf::Joint*> parent_joint;
-  for (const auto& [name, joint] : urdf.joints_) {
-    auto [it, inserted] = parent_joint.emplace(joint->child_link_name, joint.get());
-    if (!inserted)
-      throw UrdfError{"link " + in_quotes(joint->child_link_name) + " has two parent joints: " + in_quotes(it->second->name) +
-                      " and " + in_quotes(name) + " (a URDF is a tree)"};
-  }
   urdf::LinkConstSharedPtr root = urdf.getRoot();
   if (!root) throw UrdfError{"no root link"};
 
@@ -256,16 +288,15 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
     stack.pop_back();
     if (!urdf.getLink(j->child_link_name))
       throw UrdfError{"joint " + in_quotes(j->name) + ": child link " + in_quotes(j->child_link_name) + " not found"};
-    if (!index.emplace(j->child_link_name, static_cast<int>(order.size()) + 1).second)
-      throw UrdfError{"link " + in_quotes(j->child_link_name) + " is reached twice (a loop)"};
+    if (!index.emplace(j->child_link_name, static_cast<int>(order.size()) + 1).second)  // check_tree rules it out
+      throw UrdfError{"link " + in_quotes(j->child_link_name) + " is reached twice"};
     order.push_back(j);
     const auto& kids = children_of(j->child_link_name);
     stack.insert(stack.end(), kids.rbegin(), kids.rend());
   }
   for (const auto& [name, link] : urdf.links_)
     if (!index.count(name) && !merged_links.count(name))
-      throw UrdfError{"link " + in_quotes(name) + " is not connected to the base " + in_quotes(base->name) +
-                      " (its joints form a loop)"};
+      throw UrdfError{"link " + in_quotes(name) + " is not connected to the base " + in_quotes(base->name)};
 
   const int nb = static_cast<int>(order.size());
   int nq = 0;

@@ -289,9 +289,14 @@ TEST(UrdfErrors, TreeStructure) {
   // A loop below the root: every link of it has one parent, none is reached from the base.
   EXPECT_ERROR_HAS(robot(two_links() + link("p") + link("q") + joint("pq", "revolute", "p", "q") +
                          joint("qp", "revolute", "q", "p")),
-                   "is not connected to the base 'base' (its joints form a loop)");
+                   "the joints form a loop through link 'p'");
   EXPECT_ERROR_HAS(robot(link("a") + link("b") + joint("ab", "revolute", "a", "b") + joint("ba", "revolute", "b", "a")),
-                   "No root link found");
+                   "the joints form a loop through link 'a'");
+  EXPECT_ERROR_HAS(robot(two_links() + joint("self", "revolute", "a", "a")), "joint 'self' connects link 'a' to itself");
+  // A longer loop hanging below the base.
+  EXPECT_ERROR_HAS(robot(two_links() + link("p") + link("q") + link("r") + joint("pq", "revolute", "p", "q") +
+                         joint("qr", "revolute", "q", "r") + joint("rp", "revolute", "r", "p")),
+                   "the joints form a loop through link");
   EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "base", "ghost")), "ghost");
   EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "ghost", "base")), "ghost");
   EXPECT_ERROR_HAS(robot(link("base") + link("base")), "base");

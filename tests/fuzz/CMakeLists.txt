@@ -1,0 +1,23 @@
+# libFuzzer target for the URDF loader (clang only: configure with the `fuzz` preset).
+#   cmake --preset fuzz && cmake --build --preset fuzz && ctest --preset fuzz
+# CTest runs it for a bounded time (SPART_FUZZ_SECONDS) on a seed corpus made of the models in
+# tests/data/models and the small seeds here; new inputs it finds go to the build tree only.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "spart: the fuzzers need clang with libFuzzer (Debian: clang libclang-rt-14-dev); "
+                      "configure with the `fuzz` preset")
+endif()
+set(SPART_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzzer")
+
+add_executable(spart_fuzz_urdf urdf_fuzz.cpp)
+target_link_libraries(spart_fuzz_urdf PRIVATE spart::io spart_warnings)
+target_compile_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
+target_link_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
+
+set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+file(MAKE_DIRECTORY ${corpus})
+add_test(NAME spart_fuzz_urdf
+  COMMAND spart_fuzz_urdf -max_total_time=${SPART_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -max_len=65536
+          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
+          -dict=${CMAKE_CURRENT_SOURCE_DIR}/urdf.dict -print_final_stats=1
+          ${corpus} ${CMAKE_CURRENT_SOURCE_DIR}/seeds ${PROJECT_SOURCE_DIR}/tests/data/models)
+set_tests_properties(spart_fuzz_urdf PROPERTIES TIMEOUT 600)
