@@ -3,6 +3,7 @@
 // load; bad input gets a message naming the element, never a crash or a hang.
 #include "../support/reference.hpp"
 #include "spart/io/evaluate.hpp"
+#include "spart/io/load.hpp"
 #include "spart/io/urdf.hpp"
 
 #include <console_bridge/console.h>
@@ -105,6 +106,21 @@ TEST(Urdf, EveryShippedModelLoads) {
   EXPECT_EQ(two.value.model.num_coordinates(), 14);
   EXPECT_EQ(two.value.model.body(9).parent, 0);  // the second arm starts after the first, in pre-order
   EXPECT_EQ(two.value.body_names[9], "lbr_iiwa_link_0_2");
+}
+
+TEST(Urdf, FixedSizeModelOrAMessageWithBothCounts) {
+  const auto loaded = load_spart_model("SC_3DoF");  // 3 moving joints, 5 links
+  const auto fixed = io::as_fixed_size<float, 3, 5>(loaded.value);
+  ASSERT_TRUE(fixed.ok()) << fixed.error;
+  EXPECT_EQ(fixed.value.body(3).mass, 10.0f);
+  EXPECT_EQ(fixed.value.body(5).joint, JointType::fixed);
+  const auto wrong = io::as_fixed_size<double, 3, 3>(loaded.value);
+  EXPECT_EQ(wrong.error, "model 'Chaser' has 3 moving joints and 5 links; the model type has 3 and 3");
+  EXPECT_FALSE((io::as_fixed_size<double, 4, 5>(loaded.value).ok()));
+  // load_model_file picks the reader by extension.
+  EXPECT_TRUE(io::load_model_file(model_path("SC_3DoF")).ok());
+  EXPECT_TRUE(io::load_model_file(reference_dir() + "/SC_3DoF.json").ok());
+  EXPECT_NE(io::load_model_file("robot.sdf").error.find("unknown model format"), std::string::npos);
 }
 
 TEST(Urdf, SpartModelsBreakStrictMassPropertiesAndSaySo) {
