@@ -181,6 +181,7 @@ NamedModel read_robot(const json& top) {
                                                                       : "joint " + std::to_string(k + 1));
   }
   if (const Error e = validate(out.model, ValidationOptions{false})) throw ReadError{format_error(e, out)};
+  if (const std::string big = check_magnitudes(out); !big.empty()) throw ReadError{big};
   return out;
 }
 
@@ -214,6 +215,22 @@ std::string format_error(const Error& error, const NamedModel& named) {
   if (error.field != Field::none) s << ": " << describe(error.field);
   s << ": " << describe(error.code);
   return s.str();
+}
+
+std::string check_magnitudes(const NamedModel& named) {
+  const ModelXd& m = named.model;
+  auto big = [](const auto& x) { return !(x.cwiseAbs().maxCoeff() <= max_model_magnitude); };
+  for (int i = 0; i < m.num_bodies(); ++i) {
+    const Body<double>& b = m.body(i);
+    Field f = Field::none;
+    if (i > 0 && big(b.p_joint)) f = Field::joint_transform;
+    else if (i > 0 && big(b.p_com)) f = Field::body_transform;
+    else if (!(std::abs(b.mass) <= max_model_magnitude)) f = Field::mass;
+    else if (big(b.inertia)) f = Field::inertia;
+    if (f != Field::none)
+      return format_error({ErrorCode::bad_value, i, f}, named) + " (a number beyond 1e15 in magnitude)";
+  }
+  return {};
 }
 
 Loaded<NamedModel> robot_from_json_text(const std::string& text) {

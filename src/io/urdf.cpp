@@ -407,6 +407,7 @@ Loaded<NamedModel> load(const std::string& xml, const UrdfOptions& limits) {
       for (const std::string& w : log.warnings) out.warnings.push_back(w);
     }
     out.value = build(*urdf, facts, out.warnings);
+    if (const std::string big = check_magnitudes(out.value); !big.empty()) throw UrdfError{big};
     const bool strict = !limits.spart_mass_properties;
     if (const Error e = validate(out.value.model, ValidationOptions{strict})) {
       std::string message = format_error(e, out.value);

@@ -380,6 +380,26 @@ TEST(UrdfErrors, BadNumbers) {
                    "Material [m] has malformed color rgba values");
 }
 
+TEST(UrdfErrors, HugeNumbers) {
+  // Finite, but m r^2 would overflow the dynamics: refused, naming the element.
+  EXPECT_ERROR_HAS(robot(link("base") + link("a", "1e300") + joint("j", "revolute", "base", "a")),
+                   "link 'a' (body 1): mass: parameter out of range (a number beyond 1e15 in magnitude)");
+  std::string far = two_links();
+  far.replace(far.find("0 0 0.5"), 7, "0 0 1e200");
+  EXPECT_ERROR_HAS(robot(far), "joint 'j' (of body 1): joint frame transform: parameter out of range");
+  // Found by the fuzzer: an off-diagonal 1e308 (now refused here) made the eigenvalues NaN,
+  // which the SPART-mode check let through (ValidateMassProperties.NanEigenvaluesAreRefused).
+  io::UrdfOptions loose;
+  loose.spart_mass_properties = true;
+  EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.09" iyz="1e308" izz="0.02"/>)") +
+                         joint("j", "revolute", "base", "a")),
+                   "link 'a' (body 1): inertia: parameter out of range");
+  // At the bound: accepted.
+  const auto pinned = parse(robot(link("base", "1e15", R"(<inertia ixx="1e15" ixy="0" ixz="0" iyy="1e15" iyz="0" izz="1e15"/>)") +
+                                  link("a") + joint("j", "revolute", "base", "a")));
+  EXPECT_TRUE(pinned.ok()) << pinned.error;
+}
+
 TEST(UrdfErrors, DeepNestingIsRefusedBeforeParsing) {
   std::string deep = "<robot name=\"r\">";
   for (int k = 0; k < 1000000; ++k) deep += "<a>";  // would overflow a recursive parser's stack

@@ -61,6 +61,17 @@ TEST(Validate, RelaxedInertiaAcceptsPlanarModelsButNotNegativeMoments) {
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
 }
 
+/// Found by fuzzing the URDF loader: entries near the largest double overflowed the
+/// symmetrization to infinity and the moments to NaN, which passed the relaxed check.
+TEST(Validate, RelaxedInertiaRefusesNanMoments) {
+  M m = arm();
+  m.body(2).inertia << 0.1, 0, 0, 0, 0.09, 1e308, 0, 1e308, 0.02;
+  const Eigen::Matrix3d& I = m.body(2).inertia;
+  EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // how the check once met NaN moments
+  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
+  EXPECT_EQ(validate(m).code, ErrorCode::inertia_not_positive_definite);
+}
+
 TEST(Validate, Axes) {
   expect_error([](M& m) { m.body(4).axis.setZero(); }, ErrorCode::zero_axis, 4, Field::axis);
   expect_error([](M& m) { m.body(4).axis << 0, 0, 2; }, ErrorCode::axis_not_unit, 4, Field::axis);

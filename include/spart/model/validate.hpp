@@ -56,12 +56,12 @@ Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptio
   if (b.mass == Scalar(0) && scale == Scalar(0)) return {};
   if (b.mass == Scalar(0) && options.physical_inertia) return {ErrorCode::inertia_without_mass, index, Field::inertia};
   Eigen::SelfAdjointEigenSolver<Matrix3<Scalar>> eig;
-  const Matrix3<Scalar> sym = Scalar(0.5) * (b.inertia + b.inertia.transpose());
+  const Matrix3<Scalar> sym = Scalar(0.5) * b.inertia + Scalar(0.5) * b.inertia.transpose();  // no overflow
   eig.computeDirect(sym, Eigen::EigenvaluesOnly);
   const Vector3<Scalar> l = eig.eigenvalues();  // ascending
   const Scalar trace = l.sum();
   if (!options.physical_inertia) {
-    if (l(0) < -tol * trace) return {ErrorCode::inertia_not_positive_definite, index, Field::inertia};
+    if (!(l(0) >= -tol * trace)) return {ErrorCode::inertia_not_positive_definite, index, Field::inertia};  // NaN too
     return {};
   }
   if (!(l(0) > Scalar(16) * std::numeric_limits<Scalar>::epsilon() * trace))

@@ -44,4 +44,11 @@ Loaded<NamedModel> robot_from_json_file(const std::string& path);
 /// "link 'Link_EE' (body 5): inertia: ..." for a validation error, using the model's names.
 std::string format_error(const Error& error, const NamedModel& named);
 
+/// Largest magnitude of a loaded model's lengths, masses and inertias. Beyond it the
+/// algorithms' products (m r^2 summed over the bodies) could overflow a double to infinity;
+/// 1e15 leaves room for the huge masses sometimes used to pin a base.
+inline constexpr double max_model_magnitude = 1e15;
+/// "" or a message naming the first body and field with a number beyond max_model_magnitude.
+std::string check_magnitudes(const NamedModel& named);
+
 }  // namespace spart::io
