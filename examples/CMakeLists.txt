@@ -23,3 +23,8 @@ if(CLI11_FOUND)
   add_executable(spart-analysis analysis/main.cpp)
   target_link_libraries(spart-analysis PRIVATE spart::spart CLI11::CLI11 spart_warnings)
 endif()
+
+# The embedded images' control loop on the host: the values the Cortex-M images must reproduce
+# (examples/embedded, docs/embedded.md), and the same loop as a host program and test.
+add_executable(spart-embedded-reference embedded/reference.cpp)
+target_link_libraries(spart-embedded-reference PRIVATE spart::spart spart_warnings)

@@ -51,6 +51,14 @@ void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));
   else (void)n;
 }
+
+/// X <- A^-1 X for a factorization of A (Eigen::LLT, LDLT), one column at a time. With a
+/// matrix right-hand side Eigen takes its blocked solver, whose fallback to the heap (never
+/// taken at these sizes) still links malloc and free into a bare-metal image (docs/embedded.md).
+template <class Factorization, class Derived>
+void solve_in_place_by_columns(const Factorization& factorization, Eigen::MatrixBase<Derived>& X) noexcept {
+  for (Eigen::Index c = 0; c < X.cols(); ++c) factorization.solveInPlace(X.col(c));
+}
 }  // namespace detail
 
 }  // namespace spart

@@ -98,7 +98,7 @@ class Manipulability {
       Hm_.noalias() -= map_.H0m().transpose() * map_.base_response();
     M_llt_.compute(Hm_);
     MinvJt_ = J_.transpose();  // M^-1 J^T; J M^-1 = (M^-1 J^T)^T, M symmetric
-    M_llt_.solveInPlace(MinvJt_);
+    detail::solve_in_place_by_columns(M_llt_, MinvJt_);
     JMinv_ = MinvJt_.transpose();
     return decompose(JMinv_, false);
   }

@@ -32,7 +32,7 @@ class FloatingBaseJacobian {
     jacobian(model, kin, body, point, J0_, Jm_);
     H0_llt_.compute(H0_);
     H0inv_H0m_ = H0m_;
-    H0_llt_.solveInPlace(H0inv_H0m_);
+    detail::solve_in_place_by_columns(H0_llt_, H0inv_H0m_);
     J_star_ = Jm_;
     J_star_.noalias() -= J0_ * H0inv_H0m_;
     return H0_llt_.info() == Eigen::Success && J_star_.allFinite();

@@ -1,0 +1,49 @@
+# Bare-metal controller images for Cortex-M (docs/embedded.md): a project of its own, configured
+# with one of the Cortex-M toolchain files and the host program that makes the expected values:
+#   cmake -S examples/embedded -B build/cortex-m7 --toolchain cmake/toolchains/cortex-m7.cmake \
+#         -DSPART_EMBEDDED_REFERENCE=build/release/examples/spart-embedded-reference
+#   cmake --build build/cortex-m7 && ctest --test-dir build/cortex-m7
+# (scripts/embedded does all of it for both cores.)
+cmake_minimum_required(VERSION 3.25)
+project(spart_embedded LANGUAGES C CXX)
+
+if(NOT CMAKE_CROSSCOMPILING OR NOT SPART_ARM_QEMU_MACHINE)
+  message(FATAL_ERROR "configure with a Cortex-M toolchain file (cmake/toolchains/cortex-m7.cmake or cortex-m4f.cmake)")
+endif()
+set(SPART_EMBEDDED_REFERENCE "" CACHE FILEPATH "host build of spart-embedded-reference (examples/embedded/reference.cpp)")
+if(NOT EXISTS "${SPART_EMBEDDED_REFERENCE}")
+  message(FATAL_ERROR "SPART_EMBEDDED_REFERENCE: give the host's spart-embedded-reference program (built by the release preset)")
+endif()
+
+# The header-only core as a sub-project (its tests and tools stay off); Eigen from the host.
+set(Eigen3_DIR /usr/share/eigen3/cmake CACHE PATH "Eigen's CMake config (header-only, the host's)")
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. spart)
+
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp
+  COMMAND ${SPART_EMBEDDED_REFERENCE} > ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp
+  DEPENDS ${SPART_EMBEDDED_REFERENCE} ${CMAKE_CURRENT_SOURCE_DIR}/control_loop.hpp
+  COMMENT "expected values from the host")
+
+add_executable(spart_controller main.cpp startup.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp)
+set_target_properties(spart_controller PROPERTIES SUFFIX .elf)
+target_include_directories(spart_controller PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(spart_controller PRIVATE spart::spart)
+# NDEBUG: an assert would bring fprintf, and with it the heap. EIGEN_NO_IO: no iostream code.
+target_compile_definitions(spart_controller PRIVATE NDEBUG EIGEN_NO_IO)
+target_compile_options(spart_controller PRIVATE -O2 -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(SPART_ARM_SCALAR STREQUAL "float")
+  target_compile_definitions(spart_controller PRIVATE SPART_EMBEDDED_FLOAT)
+  target_compile_options(spart_controller PRIVATE -Wdouble-promotion)
+endif()
+target_link_options(spart_controller PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
+  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/spart_controller.map)
+set_property(TARGET spart_controller APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+
+enable_testing()
+# The image on QEMU's board: its exit status (0 = outcome matches the host's) decides.
+add_test(NAME spart_controller_${SPART_ARM_QEMU_MACHINE} COMMAND spart_controller)
+set_tests_properties(spart_controller_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEOUT 120
+  FAIL_REGULAR_EXPRESSION "MISMATCH;fault")
+# No heap, no exceptions in the final image; its section sizes.
+add_test(NAME spart_controller_symbols
+  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_controller> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
