@@ -25,6 +25,6 @@ if(CLI11_FOUND)
 endif()
 
 # The embedded images' control loop on the host: the values the Cortex-M images must reproduce
-# (examples/embedded, docs/embedded.md), and the same loop as a host program and test.
+# (examples/embedded, docs/embedded.md); tests/CMakeLists.txt runs it (it checks the tracking).
 add_executable(spart-embedded-reference embedded/reference.cpp)
 target_link_libraries(spart-embedded-reference PRIVATE spart::spart spart_warnings)

@@ -5,6 +5,9 @@ SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-
 # The fuzzers (tests/fuzz): clang with libFuzzer and the sanitizer runtimes.
 SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
+# Cortex-M images (examples/embedded): the bare-metal GNU toolchain with newlib, and QEMU.
+SPART_EMBEDDED_PACKAGES=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm)
+
 spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
 # Install the packages that are missing; when not root, say exactly which ones.

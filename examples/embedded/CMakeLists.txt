@@ -47,3 +47,11 @@ set_tests_properties(spart_controller_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEO
 # No heap, no exceptions in the final image; its section sizes.
 add_test(NAME spart_controller_symbols
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_controller> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
+# The check can fail: an image that uses malloc must be refused.
+add_executable(heap_probe heap_probe.cpp startup.cpp)
+set_target_properties(heap_probe PROPERTIES SUFFIX .elf)
+target_compile_options(heap_probe PRIVATE -O2)
+target_link_options(heap_probe PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+add_test(NAME spart_image_check_finds_the_heap
+  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:heap_probe> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
+set_tests_properties(spart_image_check_finds_the_heap PROPERTIES WILL_FAIL TRUE)

@@ -33,6 +33,17 @@ const char* joint_type(spart::JointType t) {
   return "unknown";
 }
 
+/// Exit status after writing the result: 1 when standard output could not take it (a full disk).
+int finish_output() {
+  std::cout.flush();
+  std::fflush(stdout);
+  if (!std::cout || std::ferror(stdout)) {
+    std::fprintf(stderr, "spart: cannot write to standard output\n");
+    return kBadInput;
+  }
+  return 0;
+}
+
 /// The model of MODEL, or false with the message printed.
 bool quiet = false;  // --quiet: no warnings
 
@@ -76,12 +87,12 @@ nlohmann::json describe(const spart::io::NamedModel& named) {
     }
     bodies.push_back(std::move(j));
   }
-  nlohmann::json coordinates = nlohmann::json::array();
-  for (int q = 0; q < m.num_coordinates(); ++q)
-    for (int b = 1; b < m.num_bodies(); ++b)
-      if (m.body(b).coordinate == q) coordinates.push_back(named.joint_names.size() > static_cast<std::size_t>(b)
-                                                               ? named.joint_names[static_cast<std::size_t>(b)]
-                                                               : std::to_string(b));
+  std::vector<std::string> names(static_cast<std::size_t>(m.num_coordinates()));
+  for (int b = 1; b < m.num_bodies(); ++b)  // one pass: a 100,000-link chain is listed in seconds
+    if (m.body(b).coordinate >= 0)
+      names[static_cast<std::size_t>(m.body(b).coordinate)] =
+          named.joint_names.size() > static_cast<std::size_t>(b) ? named.joint_names[static_cast<std::size_t>(b)] : std::to_string(b);
+  nlohmann::json coordinates = names;
   return {{"name", named.name},
           {"links", m.num_links()},
           {"degrees_of_freedom", {{"base", 6}, {"joints", m.num_coordinates()}, {"total", 6 + m.num_coordinates()}}},
@@ -131,11 +142,11 @@ int info(const std::string& model_path, const spart::io::UrdfOptions& options, b
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
   const nlohmann::json d = describe(named);
-  if (json)
-    std::cout << d.dump(2) << "\n";
+  if (json)  // names are bytes from the file: invalid UTF-8 is replaced, not a crash
+    std::cout << d.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   else
     print_info(d);
-  return 0;
+  return finish_output();
 }
 
 int eval(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path,
@@ -170,7 +181,7 @@ int eval(const std::string& model_path, const spart::io::UrdfOptions& options, c
     return 2;
   }
   std::cout << out.value.dump() << "\n";
-  return 0;
+  return finish_output();
 }
 
 int codegen(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& name,
@@ -182,10 +193,15 @@ int codegen(const std::string& model_path, const spart::io::UrdfOptions& options
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
   const std::string source = std::filesystem::path(model_path).filename().string();
-  const std::string header = spart::io::generate_model_header(named, name, source);
+  const auto generated = spart::io::generate_model_header(named, name, source);
+  if (!generated.ok()) {
+    std::fprintf(stderr, "spart: %s: %s\n", model_path.c_str(), generated.error.c_str());
+    return kBadInput;
+  }
+  const std::string& header = generated.value;
   if (output == "-") {
     std::cout << header;
-    return 0;
+    return finish_output();
   }
   const std::string temporary = output + ".tmp";
   {
@@ -193,6 +209,9 @@ int codegen(const std::string& model_path, const spart::io::UrdfOptions& options
     out << header;
     if (!out.flush()) {
       std::fprintf(stderr, "spart: %s: cannot write\n", output.c_str());
+      out.close();
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
       return kBadInput;
     }
   }
@@ -248,7 +267,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {  // --help exits 0; a bad command line exits 2
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (info_cmd->parsed()) return info(model, urdf, json);
-  if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
-  return eval(model, urdf, state, what);
+  try {
+    if (info_cmd->parsed()) return info(model, urdf, json);
+    if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
+    return eval(model, urdf, state, what);
+  } catch (const std::exception& e) {  // the loaders report errors; this is the last line of defence
+    std::fprintf(stderr, "spart: %s\n", e.what());
+    return kBadInput;
+  }
 }

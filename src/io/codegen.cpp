@@ -1,6 +1,7 @@
 // Fixed-size model headers (docs/urdf.md, "Code generation").
 #include "spart/io/codegen.hpp"
 
+#include "spart/model/validate.hpp"
 #include "spart/version.hpp"
 
 #include <cctype>
@@ -29,11 +30,13 @@ std::string exact(double x) {
   return s;
 }
 
+/// A C++ string literal of the bytes of `s`: quotes, backslashes and '?' (trigraphs) escaped,
+/// control characters and bytes beyond ASCII as octal escapes.
 std::string literal(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
+    if (c == '"' || c == '\\' || c == '?') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\%03o", static_cast<unsigned char>(c));
       out += buf;
@@ -52,10 +55,14 @@ std::string values(const M& m) {
   return s;
 }
 
-/// A name inside a // comment: no line breaks, no backslash (a line splice).
+/// A name inside a // comment: printable ASCII only, no backslash (a line splice) and no '?'
+/// (a trigraph ??/ is one too); anything else becomes '_'.
 std::string comment(const std::string& s) {
   std::string out;
-  for (const char c : s) out += (static_cast<unsigned char>(c) < 0x20 || c == '\\') ? '?' : c;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    out += (u < 0x20 || u >= 0x7f || c == '\\' || c == '?') ? '_' : c;
+  }
   return out;
 }
 
@@ -92,12 +99,21 @@ bool is_cpp_identifier(const std::string& name) {
   if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
   for (const char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return name.rfind("__", 0) != 0 && !(name[0] == '_' && std::isupper(static_cast<unsigned char>(name[1])));
+  // Reserved: any "__", or '_' and a capital first. Macros (linux, NULL, EOF) the header
+  // itself refuses with #error.
+  return name.find("__") == std::string::npos && !(name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1])));
 }
 
-std::string generate_model_header(const NamedModel& named, const std::string& name, const std::string& source) {
+Loaded<std::string> generate_model_header(const NamedModel& named, const std::string& name, const std::string& source) {
+  Loaded<std::string> result;
   const ModelXd& m = named.model;
   const int nq = m.num_coordinates(), nb = m.num_links();
+  if (!is_cpp_identifier(name)) result.error = "'" + name + "' is not a C++ identifier (it names the generated namespace)";
+  else if (nq < 1) result.error = "the model has no moving joint: spart's fixed-size algorithms need at least one (use the runtime-sized model)";
+  else if (named.body_names.size() != static_cast<std::size_t>(nb + 1) || named.joint_names.size() != static_cast<std::size_t>(nb + 1))
+    result.error = "the names do not match the model's bodies";
+  else if (const Error e = validate(m, ValidationOptions{false})) result.error = format_error(e, named);
+  if (!result.ok()) return result;
   std::vector<std::string> coordinates(static_cast<std::size_t>(nq));
   for (int i = 1; i <= nb; ++i)
     if (m.body(i).moves()) coordinates[static_cast<std::size_t>(m.body(i).coordinate)] = named.joint_names[static_cast<std::size_t>(i)];
@@ -107,7 +123,9 @@ std::string generate_model_header(const NamedModel& named, const std::string& na
     << comment(source) << ".\n// Do not edit; regenerate instead. Model '" << comment(named.name) << "': " << nb << " links, " << nq
     << " joint coordinates.\n"
     << "// Builds the fixed-size spart::Model with no parsing and no allocation at run time.\n"
-    << "#pragma once\n\n#include \"spart/model/model.hpp\"\n\n#include <limits>\n\nnamespace " << name << " {\n\n"
+    << "#pragma once\n\n#include \"spart/model/model.hpp\"\n\n"
+    << "#ifdef " << name << "\n#error \"" << name << " is a macro here: generate the model with another --name\"\n#endif\n\n"
+    << "namespace " << name << " {\n\n"
     << "inline constexpr int num_coordinates = " << nq << ";  ///< moving joints (length of qm)\n"
     << "inline constexpr int num_links = " << nb << ";        ///< links without the base, fixed joints included\n\n"
     << "template <class Scalar = double>\nusing Model = spart::Model<Scalar, num_coordinates, num_links>;\n\n"
@@ -142,7 +160,8 @@ std::string generate_model_header(const NamedModel& named, const std::string& na
       << "    b.inertia << " << values(b.inertia) << ";\n  }\n";
   }
   h << "  return m;\n}\n\n}  // namespace " << name << "\n";
-  return h.str();
+  result.value = h.str();
+  return result;
 }
 
 }  // namespace spart::io

@@ -15,11 +15,12 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -34,24 +35,61 @@ struct UrdfError {
   std::string message;
 };
 
-/// Deepest element nesting of an XML text, stopping as soon as it exceeds `limit`. Only a
-/// guard for the recursive parser that follows: comments, CDATA, processing instructions
-/// and declarations are skipped, quoted attribute values may hold '>'.
-int nesting_depth(const std::string& s, int limit) {
-  int depth = 0, deepest = 0;
-  std::size_t i = 0;
+/// Checks on the raw text before any parser sees it: TinyXML (urdfdom's parser) recurses once
+/// per nesting level, keeps every element in memory and reads past some malformed constructs.
+/// Allowed: elements (quoted attribute values may hold '>'), comments, CDATA inside elements,
+/// one <?xml ...?> declaration before the root element, white space outside it. "" when fine.
+std::string check_structure(const std::string& s, const UrdfOptions& options) {
   const std::size_t n = s.size();
-  auto skip_past = [&](const char* end) {
-    const std::size_t at = s.find(end, i);
-    i = at == std::string::npos ? n : at + std::char_traits<char>::length(end);
+  auto line = [&](std::size_t at) {
+    return std::to_string(1 + std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
   };
+  auto starts = [&](std::size_t at, const char* text) { return s.compare(at, std::char_traits<char>::length(text), text) == 0; };
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  int depth = 0;
+  long elements = 0;
+  bool declaration = false, root_closed = false;
+  std::size_t i = starts(0, "\xEF\xBB\xBF") ? 3 : 0;  // UTF-8 byte-order mark
   while (i < n) {
-    if (s[i] != '<') { ++i; continue; }
-    if (s.compare(i, 4, "<!--") == 0) { i += 4; skip_past("-->"); continue; }
-    if (s.compare(i, 9, "<![CDATA[") == 0) { i += 9; skip_past("]]>"); continue; }
-    if (s.compare(i, 2, "<?") == 0) { i += 2; skip_past("?>"); continue; }
-    if (s.compare(i, 2, "<!") == 0) { i += 2; skip_past(">"); continue; }
-    const bool closing = i + 1 < n && s[i + 1] == '/';
+    if (s[i] != '<') {
+      if (depth == 0 && !space(s[i])) return "text outside the root element (line " + line(i) + ")";
+      ++i;
+      continue;
+    }
+    const std::size_t at = i;
+    auto skip_past = [&](const char* end) {
+      const std::size_t found = s.find(end, i);
+      if (found == std::string::npos) return false;
+      i = found + std::char_traits<char>::length(end);
+      return true;
+    };
+    if (starts(i, "<!--")) {
+      if (!skip_past("-->")) return "unterminated comment (line " + line(at) + ")";
+      continue;
+    }
+    if (starts(i, "<![CDATA[")) {
+      if (depth == 0) return "CDATA outside the root element (line " + line(at) + ")";
+      if (!skip_past("]]>")) return "unterminated CDATA (line " + line(at) + ")";
+      continue;
+    }
+    if (starts(i, "<?")) {
+      if (!starts(i, "<?xml") || declaration || elements > 0)
+        return "processing instruction (line " + line(at) + "): a URDF has only the <?xml ...?> declaration, first";
+      declaration = true;
+      if (!skip_past(">")) return "unterminated declaration (line " + line(at) + ")";  // where TinyXML ends it
+      continue;
+    }
+    if (starts(i, "<!")) return "<!DOCTYPE or another declaration (line " + line(at) + "): not supported in a URDF";
+    if (starts(i, "</")) {
+      if (depth == 0) return "closing tag without an open element (line " + line(at) + ")";
+      if (!skip_past(">")) return "unterminated closing tag (line " + line(at) + ")";
+      if (--depth == 0) root_closed = true;
+      continue;
+    }
+    const unsigned char first = static_cast<unsigned char>(i + 1 < n ? s[i + 1] : ' ');
+    if (!(std::isalpha(first) || first == '_' || first == ':' || first >= 0x80))
+      return "'<' not followed by an element name (line " + line(at) + ")";
+    if (root_closed) return "a second root element (line " + line(at) + ")";
     char quote = 0;
     std::size_t j = i + 1;
     for (; j < n; ++j) {
@@ -59,34 +97,45 @@ int nesting_depth(const std::string& s, int limit) {
       else if (s[j] == '"' || s[j] == '\'') quote = s[j];
       else if (s[j] == '>') break;
     }
-    const bool self_closing = j < n && j > i + 1 && s[j - 1] == '/';
-    if (closing) {
-      depth = std::max(depth - 1, 0);
-    } else {
-      deepest = std::max(deepest, depth + 1);  // an empty element is a level too
-      if (deepest > limit) return deepest;
-      if (!self_closing) ++depth;
-    }
+    if (j == n) return "unterminated tag (line " + line(at) + ")";
+    if (++elements > options.max_elements) return "more than " + std::to_string(options.max_elements) + " XML elements";
+    if (depth + 1 > options.max_depth)
+      return "XML elements nested deeper than " + std::to_string(options.max_depth) + " levels (line " + line(at) + ")";
+    if (s[j - 1] != '/') ++depth;
+    else if (depth == 0) root_closed = true;
     i = j + 1;
   }
-  return deepest;
+  if (depth > 0) return "unterminated element at the end of the document";
+  return {};
 }
 
-/// Collects what urdfdom logs while it parses (console_bridge is global: one at a time).
+/// Collects what urdfdom logs while it parses. console_bridge's handler is process-wide: the
+/// capture takes a lock (one load at a time captures), passes messages from anywhere but
+/// urdfdom's parser on to the handler that was installed, and restores both of console_bridge's
+/// handler slots (current and previous) when it ends.
 class LogCapture : public console_bridge::OutputHandler {
  public:
   LogCapture() : lock_(mutex()), level_(console_bridge::getLogLevel()) {
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
+    current_ = console_bridge::getOutputHandler();
+    console_bridge::restorePreviousOutputHandler();  // swaps the slots: read the previous one
+    previous_ = console_bridge::getOutputHandler();
+    console_bridge::restorePreviousOutputHandler();  // back: current_, previous_
+    if (level_ > console_bridge::CONSOLE_BRIDGE_LOG_WARN) console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
     console_bridge::useOutputHandler(this);
   }
   ~LogCapture() override {
-    console_bridge::restorePreviousOutputHandler();
+    console_bridge::useOutputHandler(previous_);
+    console_bridge::useOutputHandler(current_);  // slots: current_, previous_ as before
     console_bridge::setLogLevel(level_);
   }
   LogCapture(const LogCapture&) = delete;
   LogCapture& operator=(const LogCapture&) = delete;
 
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename, int line) override {
+    if (!filename || !std::strstr(filename, "urdf_parser")) {  // another thread's, or the host's
+      if (current_ && level >= level_) current_->log(text, level, filename, line);
+      return;
+    }
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
     else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) warnings.push_back(text);
   }
@@ -100,6 +149,8 @@ class LogCapture : public console_bridge::OutputHandler {
   }
   std::lock_guard<std::mutex> lock_;
   console_bridge::LogLevel level_;
+  console_bridge::OutputHandler* current_ = nullptr;
+  console_bridge::OutputHandler* previous_ = nullptr;
 };
 
 std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
@@ -111,17 +162,26 @@ struct DocumentFacts {
   std::set<std::string> unlimited;                   ///< revolute/prismatic given no <limit>
 };
 
-/// Each link has at most one parent joint and the parent relation has no loop. Checked on the
-/// document before urdfdom sees it: urdfdom keeps the last parent silently, and a loop makes
-/// its links own each other (shared pointers) so that they are never freed.
+/// The joints form one tree over the declared links: each joint names declared parent and
+/// child links, each link has at most one parent joint, one link has none (the root), and the
+/// parent relation has no loop. Checked on the document before urdfdom sees it: urdfdom keeps
+/// the last parent silently, a loop makes its links own each other (shared pointers, never
+/// freed), and a tree error found after it has linked a long chain frees that chain recursively.
 void check_tree(const TiXmlElement& robot) {
+  std::set<std::string> links;
+  for (const TiXmlElement* l = robot.FirstChildElement("link"); l; l = l->NextSiblingElement("link"))
+    if (const char* name = l->Attribute("name")) links.insert(name);
   std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
   for (const TiXmlElement* j = robot.FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    if (!name) continue;  // urdfdom reports it before linking anything
     const TiXmlElement* p = j->FirstChildElement("parent");
     const TiXmlElement* c = j->FirstChildElement("child");
-    const char* name = j->Attribute("name");
-    if (!name || !p || !c || !p->Attribute("link") || !c->Attribute("link")) continue;  // urdfdom reports these
+    if (!p || !c || !p->Attribute("link") || !c->Attribute("link"))
+      throw UrdfError{"joint " + in_quotes(name) + ": needs <parent link=\"...\"/> and <child link=\"...\"/>"};
     const std::string parent = p->Attribute("link"), child = c->Attribute("link");
+    for (const std::string* l : {&parent, &child})
+      if (!links.count(*l)) throw UrdfError{"joint " + in_quotes(name) + ": link " + in_quotes(*l) + " is not declared"};
     if (parent == child) throw UrdfError{"joint " + in_quotes(name) + " connects link " + in_quotes(child) + " to itself"};
     auto [it, inserted] = joint_of.emplace(child, name);
     if (!inserted)
@@ -147,6 +207,13 @@ void check_tree(const TiXmlElement& robot) {
     }
     for (const std::string* l : path) state[*l] = 2;
   }
+  const std::string* root = nullptr;
+  for (const std::string& l : links) {
+    if (parent_of.count(l)) continue;
+    if (root) throw UrdfError{"two root links (links without a parent joint): " + in_quotes(*root) + " and " + in_quotes(l)};
+    root = &l;
+  }
+  if (!root && !links.empty()) throw UrdfError{"no root link (every link has a parent joint)"};
 }
 
 /// Parse with TinyXML, note the facts above, add the missing <limit> elements and print the
@@ -298,6 +365,31 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
     if (!index.count(name) && !merged_links.count(name))
       throw UrdfError{"link " + in_quotes(name) + " is not connected to the base " + in_quotes(base->name)};
 
+  // A base with neither mass nor inertia (with its fixed-joint descendants) that carries a
+  // single moving joint: the base's motion and that joint are redundant, H is singular.
+  {
+    std::vector<const urdf::Joint*> cluster_joints(children_of(base->name).begin(), children_of(base->name).end());
+    bool base_massless = massless(*base);
+    std::vector<const urdf::Joint*> moving;
+    while (!cluster_joints.empty()) {
+      const urdf::Joint* j = cluster_joints.back();
+      cluster_joints.pop_back();
+      if (j->type != urdf::Joint::FIXED) {
+        moving.push_back(j);
+        continue;
+      }
+      const urdf::LinkConstSharedPtr child = urdf.getLink(j->child_link_name);
+      base_massless = base_massless && child && massless(*child);
+      const auto& kids = children_of(j->child_link_name);
+      cluster_joints.insert(cluster_joints.end(), kids.begin(), kids.end());
+    }
+    if (base_massless && moving.size() == 1)
+      throw UrdfError{"base link " + in_quotes(base->name) + " has no mass or inertia and carries one moving joint, " +
+                      in_quotes(moving[0]->name) +
+                      ": the base's motion and the joint's are redundant (H is singular). Give the base its mass, "
+                      "or tie a massless root to the first massive body by a fixed or floating joint"};
+  }
+
   const int nb = static_cast<int>(order.size());
   int nq = 0;
   for (const urdf::Joint* j : order) nq += j->type != urdf::Joint::FIXED ? 1 : 0;
@@ -392,8 +484,7 @@ Loaded<NamedModel> load(const std::string& xml, const UrdfOptions& limits) {
       throw UrdfError{"the document is " + std::to_string(xml.size()) + " bytes; the limit is " +
                       std::to_string(limits.max_bytes)};
     if (xml.find('\0') != std::string::npos) throw UrdfError{"the document contains a NUL byte (not XML text)"};
-    if (nesting_depth(xml, limits.max_depth) > limits.max_depth)
-      throw UrdfError{"XML elements nested deeper than " + std::to_string(limits.max_depth) + " levels"};
+    if (const std::string bad = check_structure(xml, limits); !bad.empty()) throw UrdfError{"malformed XML: " + bad};
     DocumentFacts facts;
     const std::string prepared = prepare(xml, facts);
     {
@@ -449,11 +540,25 @@ Loaded<NamedModel> model_from_urdf_file(const std::string& path, const UrdfOptio
       out.error = "is " + std::to_string(size) + " bytes; the limit is " + std::to_string(limits.max_bytes);
   }
   if (out.ok()) {
-    std::ifstream in(path, std::ios::binary);
+    // Read at most max_bytes + 1 bytes: a file can grow after the size check, and /proc files
+    // report size 0.
     std::string text;
-    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in.is_open() || in.bad()) out.error = "cannot read the file";
-    else out = load(text, limits);
+    try {
+      std::ifstream in(path, std::ios::binary);
+      if (!in) {
+        out.error = "cannot open the file";
+      } else {
+        char buffer[1 << 16];
+        while (in && text.size() <= limits.max_bytes) {
+          in.read(buffer, sizeof buffer);
+          text.append(buffer, static_cast<std::size_t>(in.gcount()));
+        }
+        if (in.bad()) out.error = "cannot read the file";
+      }
+    } catch (const std::exception& e) {
+      out.error = std::string("cannot read the file: ") + e.what();
+    }
+    if (out.ok()) out = load(text, limits);
   }
   if (!out.ok()) out.error = path + ": " + out.error;
   return out;

@@ -213,6 +213,26 @@ TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
   EXPECT_EQ(spart("codegen /no/such.urdf --name x -o -").status, 1);
   EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' --name x -o /no/such/dir/x.hpp --quiet").status, 1);
   EXPECT_EQ(spart("codegen --help").status, 0);
+  EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' --name a__b -o -").status, 2);  // reserved
+  EXPECT_NE(header.find("#ifdef chaser\n#error"), std::string::npos);  // a macro of that name is refused
+  const ProgramRun none = spart("codegen --spart-inertia --quiet '" + urdf_file("Simple_Spacecraft") + "' --name s -o -");
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.err.find("the model has no moving joint"), std::string::npos) << none.err;
+  // A full disk on standard output is an error, not a silent success.
+  const int full = std::system((std::string("'") + SPART_CLI + "' codegen --quiet '" + urdf_file("SC_3DoF") +
+                                "' --name chaser -o - > /dev/full 2> /dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(full) && WEXITSTATUS(full) == 1) << full;
+}
+
+/// Names are bytes from the file: a Latin-1 name (not UTF-8) is replaced in JSON, not a crash.
+TEST(SpartCli, InfoJsonOfANameThatIsNotUtf8) {
+  const std::string model = write_temp(
+      "latin1.urdf", "<robot name=\"r\"><link name=\"caf\xe9\"><inertial><mass value=\"5\"/><inertia ixx=\"1\" ixy=\"0\" "
+                     "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link></robot>");
+  const ProgramRun r = spart("info --json '" + model + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json d = nlohmann::json::parse(r.out);
+  EXPECT_EQ(d["bodies"][0]["name"], "caf\xef\xbf\xbd");  // U+FFFD
 }
 
 }  // namespace

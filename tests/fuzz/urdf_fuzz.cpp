@@ -5,7 +5,7 @@
 //   - strict loading implies loading with SPART's looser mass-property check;
 //   - a loaded model passes validate() and gives finite kinematics and a finite,
 //     symmetric generalized inertia at q = 0;
-//   - its generated header is not empty.
+//   - it gives a header (when it has a moving joint: the fixed-size algorithms need one).
 #include "spart/dynamics/generalized_inertia.hpp"
 #include "spart/io/codegen.hpp"
 #include "spart/io/urdf.hpp"
@@ -41,7 +41,8 @@ void check_usable(const spart::io::NamedModel& named) {
   spart::generalized_inertia(m, kin, dyn, H);
   if (!H.allFinite() || (H - H.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1 + H.cwiseAbs().maxCoeff()))
     fail("H not finite or not symmetric", named.name);
-  if (spart::io::generate_model_header(named, "fuzzed", "fuzz input").empty()) fail("empty header", named.name);
+  const auto header = spart::io::generate_model_header(named, "fuzzed", "fuzz input");
+  if (header.ok() == header.value.empty() || (!header.ok() && m.num_coordinates() > 0)) fail("no header", header.error);
 }
 
 }  // namespace

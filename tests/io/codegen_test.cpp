@@ -1,4 +1,5 @@
-// Generated model headers (`spart codegen`, run at build time on every model in tests/data/models):
+// Generated model headers (`spart codegen`, run at build time on every model in tests/data/models
+// that has a moving joint; odd_names.urdf checks the escaping of names):
 // each builds the runtime-loaded model bit for bit (double, and float as a cast of it), and the
 // fixed-size algorithms on it give the runtime-sized algorithms' numbers to round-off.
 #include "../support/random_models.hpp"
@@ -41,7 +42,8 @@ void expect_same_body(const Body<Scalar>& a, const Body<Scalar>& b, const std::s
 }
 
 template <class Generated>
-void check_model(const char* stem, const Generated& generated, const char* const* body_names, const char* const* joint_names) {
+void check_model(const char* stem, const Generated& generated, const char* const* body_names, const char* const* joint_names,
+                 const char* const* coordinate_names) {
   const io::NamedModel named = runtime_model(stem);
   const ModelXd& runtime = named.model;
   ASSERT_EQ(generated.num_links(), runtime.num_links()) << stem;
@@ -50,12 +52,15 @@ void check_model(const char* stem, const Generated& generated, const char* const
     expect_same_body(generated.body(i), runtime.body(i), std::string(stem) + " body " + std::to_string(i));
     EXPECT_EQ(body_names[i], named.body_names[static_cast<std::size_t>(i)]) << stem;
     EXPECT_EQ(joint_names[i], named.joint_names[static_cast<std::size_t>(i)]) << stem;
+    if (runtime.body(i).moves() && i > 0) {
+      EXPECT_EQ(coordinate_names[runtime.body(i).coordinate], named.joint_names[static_cast<std::size_t>(i)]) << stem;
+    }
   }
 }
 
 #define SPART_GENERATED(ns, stem)                                                                    \
   TEST(Codegen, ns##_BuildsTheLoadedModel) {                                                         \
-    check_model(stem, ns::make_model(), ns::body_names, ns::joint_names);                            \
+    check_model(stem, ns::make_model(), ns::body_names, ns::joint_names, ns::coordinate_names);      \
     const auto single = ns::make_model<float>();                                                     \
     const auto expected = runtime_model(stem).model.cast<float>();                                   \
     for (int i = 0; i < expected.num_bodies(); ++i)                                                  \
@@ -88,13 +93,10 @@ void check_quantities(const char* stem, const Generated& generated) {
   }
 }
 
-// Three models cover the forms: fixed joints (SC_3DoF), a 7-joint arm (kuka_iiwa), a tree
-// (ManiSat). Each fixed-size instantiation of every algorithm costs compile time in CI.
-TEST(Codegen, FixedSizeAlgorithmsMatchRuntimeSized) {
-  check_quantities("SC_3DoF", urdf_SC_3DoF::make_model());
-  check_quantities("kuka_iiwa", urdf_kuka_iiwa::make_model());
-  check_quantities("ManiSat_2Arm_2_2", urdf_ManiSat_2Arm_2_2::make_model());
-}
+#define SPART_GENERATED(ns, stem) \
+  TEST(Codegen, ns##_FixedSizeAlgorithmsMatchRuntimeSized) { check_quantities(stem, ns::make_model()); }
+SPART_GENERATED_MODELS
+#undef SPART_GENERATED
 
 }  // namespace
 }  // namespace spart::test::codegen

@@ -281,24 +281,69 @@ TEST(Urdf, ANonUnitAxisIsNormalizedWithAWarning) {
   EXPECT_NE(loaded.warnings[0].find("joint 'j': axis of length 2"), std::string::npos);
 }
 
-TEST(Urdf, ConsoleBridgeHandlerIsRestored) {
-  console_bridge::OutputHandler* before = console_bridge::getOutputHandler();
-  (void)parse(robot(link("base") + link("base")));
+/// Counts what it is given (a host program's own console_bridge handler).
+struct CountingHandler : console_bridge::OutputHandler {
+  int messages = 0;
+  void log(const std::string&, console_bridge::LogLevel, const char*, int) override { ++messages; }
+};
+
+TEST(Urdf, ConsoleBridgeHandlersAreRestored) {
+  CountingHandler first, second;
+  console_bridge::useOutputHandler(&first);
+  console_bridge::useOutputHandler(&second);  // slots: current second, previous first
+  (void)parse(robot(link("base") + link("base")));  // urdfdom logs an error: captured, not passed on
   (void)parse(robot(two_links()));
-  EXPECT_EQ(console_bridge::getOutputHandler(), before);
+  EXPECT_EQ(console_bridge::getOutputHandler(), &second);
+  EXPECT_EQ(second.messages, 0);
+  console_bridge::restorePreviousOutputHandler();  // both slots as the host left them
+  EXPECT_EQ(console_bridge::getOutputHandler(), &first);
+  console_bridge::useOutputHandler(nullptr);
 }
 
 // --- bad input ---------------------------------------------------------------------------------
 
 TEST(UrdfErrors, MalformedXml) {
-  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></robot>", "malformed XML at line 1");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></robot>", "malformed XML: unterminated element");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></joint></robot>", "malformed XML at line 1");  // TinyXML's
   EXPECT_ERROR_HAS("", "malformed XML");
   EXPECT_ERROR_HAS("<notarobot/>", "no <robot> element");
   EXPECT_ERROR_HAS(std::string("<robot>\0</robot>", 16), "NUL byte");
 }
 
+/// Constructs the structure check refuses before TinyXML reads them (TinyXML would read past
+/// them, or end them elsewhere than the check does and let deep nesting through).
+TEST(UrdfErrors, ConstructsAUrdfDoesNotUse) {
+  std::string deep;
+  for (int k = 0; k < 200000; ++k) deep += "<a>";
+  EXPECT_ERROR_HAS("<?x>" + deep, "processing instruction (line 1)");
+  EXPECT_ERROR_HAS("<?xml version=\"1.0\">" + deep, "nested deeper than 64 levels");  // TinyXML ends it at '>'
+  EXPECT_ERROR_HAS("<robot name=\"r\"><1 x=\">" + deep + "\"/></robot>", "'<' not followed by an element name (line 1)");
+  EXPECT_ERROR_HAS("<!DOCTYPE robot [<!ENTITY a \"b\">]>" + robot(two_links()), "<!DOCTYPE or another declaration");
+  EXPECT_ERROR_HAS(robot(two_links()) + " garbage " + robot(two_links()), "text outside the root element (line 7)");
+  EXPECT_ERROR_HAS(robot(two_links()) + "<robot name=\"s\"/>", "a second root element");
+  EXPECT_ERROR_HAS("text " + robot(two_links()), "text outside the root element (line 1)");
+  EXPECT_ERROR_HAS(robot(two_links()) + "<?xml version=\"1.0\"?>", "processing instruction");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><!-- never closed", "unterminated comment");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"", "unterminated tag");
+  EXPECT_ERROR_HAS("</robot>", "closing tag without an open element");
+  // What URDFs do contain stays readable: a declaration, comments, CDATA, '>' in attributes.
+  const auto ok = parse("\xEF\xBB\xBF<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- a > b -->\n<robot name=\"r\">" +
+                        std::string("<![CDATA[ <a><b> ]]>") + link("base") + link("a") +
+                        joint("j>k", "revolute", "base", "a", R"(<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>)") +
+                        "</robot>\n<!-- end -->\n");
+  EXPECT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.value.joint_names[1], "j>k");
+}
+
+TEST(UrdfErrors, ElementCountLimit) {
+  io::UrdfOptions few;
+  few.max_elements = 5;
+  EXPECT_NE(parse(robot(two_links()), few).error.find("more than 5 XML elements"), std::string::npos);
+  EXPECT_TRUE(parse(robot(two_links())).ok());
+}
+
 TEST(UrdfErrors, TreeStructure) {
-  EXPECT_ERROR_HAS(robot(link("a") + link("b")), "Two root links found");
+  EXPECT_ERROR_HAS(robot(link("a") + link("b")), "two root links (links without a parent joint): 'a' and 'b'");
   EXPECT_ERROR_HAS(robot(link("base") + link("a") + link("b") + joint("j1", "revolute", "base", "a") +
                          joint("jb", "revolute", "base", "b") + joint("j2", "revolute", "b", "a")),
                    "link 'a' has two parent joints: 'j1' and 'j2'");
@@ -313,10 +358,12 @@ TEST(UrdfErrors, TreeStructure) {
   EXPECT_ERROR_HAS(robot(two_links() + link("p") + link("q") + link("r") + joint("pq", "revolute", "p", "q") +
                          joint("qr", "revolute", "q", "r") + joint("rp", "revolute", "r", "p")),
                    "the joints form a loop through link");
-  EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "base", "ghost")), "ghost");
-  EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "ghost", "base")), "ghost");
-  EXPECT_ERROR_HAS(robot(link("base") + link("base")), "base");
-  EXPECT_ERROR_HAS(robot(two_links() + link("b") + joint("j", "revolute", "a", "b")), "j");
+  EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "base", "ghost")), "joint 'j': link 'ghost' is not declared");
+  EXPECT_ERROR_HAS(robot(link("base") + joint("j", "revolute", "ghost", "base")), "joint 'j': link 'ghost' is not declared");
+  EXPECT_ERROR_HAS(robot(two_links() + R"(<joint name="k" type="fixed"><child link="a"/></joint>)"),
+                   "joint 'k': needs <parent link=");
+  EXPECT_ERROR_HAS(robot(link("base") + link("base")), "link 'base' is not unique");
+  EXPECT_ERROR_HAS(robot(two_links() + link("b") + joint("j", "revolute", "a", "b")), "joint 'j' is not unique");
 }
 
 TEST(UrdfErrors, JointTypes) {
@@ -338,7 +385,18 @@ TEST(UrdfErrors, Physics) {
                    "link 'a' (body 1): mass: mass is negative");
   EXPECT_ERROR_HAS(robot(link("base") + frame("a") + joint("j", "revolute", "base", "a")),
                    "link 'a' (body 1): mass: joint moves no mass");
-  EXPECT_ERROR_HAS(robot(frame("base") + frame("a") + joint("j", "fixed", "base", "a", "")), "base");
+  EXPECT_ERROR_HAS(robot(frame("base") + frame("a") + joint("j", "fixed", "base", "a", "")),
+                   "base link 'a' (body 0): mass: joint moves no mass");  // 'base' merged into 'a'
+  // A massless base carrying one moving joint: the base's rotation and the joint's are redundant.
+  EXPECT_ERROR_HAS(robot(frame("base") + link("a") + joint("j", "continuous", "base", "a", "")),
+                   "base link 'base' has no mass or inertia and carries one moving joint, 'j'");
+  EXPECT_ERROR_HAS(robot(frame("base") + frame("f") + joint("fix", "fixed", "base", "f", "") + link("a") +
+                         joint("j", "continuous", "f", "a", "")),
+                   "carries one moving joint, 'j'");
+  // With mass on the base's side of the joint it is a model like any other.
+  EXPECT_TRUE(parse(robot(frame("base") + link("f") + joint("fix", "fixed", "base", "f", "") + link("a") +
+                          joint("j", "continuous", "f", "a", "")))
+                  .ok());
   EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="-1"/>)") +
                          joint("j", "revolute", "base", "a")),
                    "link 'a' (body 1): inertia: inertia matrix is not positive definite");
@@ -418,6 +476,14 @@ TEST(UrdfErrors, SizeLimit) {
   io::UrdfOptions small;
   small.max_bytes = 100;
   EXPECT_NE(parse(robot(two_links()), small).error.find("bytes; the limit is 100"), std::string::npos);
+  const auto file = std::filesystem::temp_directory_path() / ("spart_urdf_size_" + std::to_string(::getpid()) + ".urdf");
+  std::ofstream(file) << robot(two_links());
+  EXPECT_NE(io::model_from_urdf_file(file.string(), small).error.find("bytes; the limit is 100"), std::string::npos);
+  EXPECT_TRUE(io::model_from_urdf_file(file.string()).ok());
+  std::filesystem::remove(file);
+  // A regular file whose size is not known in advance (/proc reports 0) is read, bounded.
+  const auto proc = io::model_from_urdf_file("/proc/self/status");
+  EXPECT_NE(proc.error.find("/proc/self/status: malformed XML: text outside the root element"), std::string::npos) << proc.error;
 }
 
 TEST(UrdfErrors, OnlyRegularFilesAreRead) {
@@ -436,8 +502,9 @@ TEST(UrdfErrors, OnlyRegularFilesAreRead) {
   std::filesystem::remove_all(dir);
 }
 
-/// A 100,000-link chain loads (in about a second in a release build; the time is not asserted)
-/// and is numbered along the chain.
+/// A 100,000-link chain loads (in about 4 s in a release build; the time is not asserted) and
+/// is numbered along the chain; with a tree error it is refused before urdfdom links it (which
+/// would free the linked chain recursively).
 TEST(Urdf, LongChainLoads) {
   const int n = 100000;
   std::string body;
@@ -453,6 +520,7 @@ TEST(Urdf, LongChainLoads) {
   EXPECT_EQ(loaded.value.model.num_coordinates(), n);
   EXPECT_EQ(loaded.value.model.body(n).parent, n - 1);
   EXPECT_EQ(loaded.value.body_names[static_cast<std::size_t>(n)], "l" + std::to_string(n));
+  EXPECT_ERROR_HAS(robot(body + link("stray")), "two root links (links without a parent joint): 'l0' and 'stray'");
 }
 
 TEST(UrdfData, CopiesMatchShared) {

@@ -16,8 +16,10 @@ namespace spart::io {
 struct UrdfOptions {
   /// Guards applied before any XML parser sees the input (urdfdom's parser recurses once
   /// per nesting level and holds the whole document in memory).
-  std::size_t max_bytes = std::size_t(256) << 20;  ///< larger input is refused (256 MiB)
-  int max_depth = 64;                               ///< element nesting (a URDF needs about 6)
+  std::size_t max_bytes = std::size_t(64) << 20;  ///< larger input is refused (64 MiB)
+  int max_depth = 64;                              ///< element nesting (a URDF needs about 6)
+  /// XML elements (a 100,000-link chain has about 900,000); bounds the parser's memory.
+  long max_elements = 2000000;
   /// Mass properties: by default a massive link needs a positive-definite inertia that
   /// satisfies the triangle inequality and a massless link no inertia. SPART's own models
   /// break this (planar bodies with only I_zz, inertia on massless links); with
