@@ -24,34 +24,43 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp
   DEPENDS ${SPART_EMBEDDED_REFERENCE} ${CMAKE_CURRENT_SOURCE_DIR}/control_loop.hpp
   COMMENT "expected values from the host")
 
-add_executable(spart_controller main.cpp startup.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp)
-set_target_properties(spart_controller PROPERTIES SUFFIX .elf)
-target_include_directories(spart_controller PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(spart_controller PRIVATE spart::spart)
-# NDEBUG: an assert would bring fprintf, and with it the heap. EIGEN_NO_IO: no iostream code.
-target_compile_definitions(spart_controller PRIVATE NDEBUG EIGEN_NO_IO)
-target_compile_options(spart_controller PRIVATE -O2 -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
-if(SPART_ARM_SCALAR STREQUAL "float")
-  target_compile_definitions(spart_controller PRIVATE SPART_EMBEDDED_FLOAT)
-  target_compile_options(spart_controller PRIVATE -Wdouble-promotion)
-endif()
-target_link_options(spart_controller PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
-  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/spart_controller.map)
-set_property(TARGET spart_controller APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+# An image: startup code, spart's core, the board's linker script, the core's Scalar.
+function(spart_image target)
+  add_executable(${target} ${ARGN} startup.cpp)
+  set_target_properties(${target} PROPERTIES SUFFIX .elf)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_libraries(${target} PRIVATE spart::spart)
+  # NDEBUG: an assert would bring fprintf, and with it the heap. EIGEN_NO_IO: no iostream code.
+  target_compile_definitions(${target} PRIVATE NDEBUG EIGEN_NO_IO)
+  target_compile_options(${target} PRIVATE -O2 -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+  if(SPART_ARM_SCALAR STREQUAL "float")
+    target_compile_definitions(${target} PRIVATE SPART_EMBEDDED_FLOAT)
+    target_compile_options(${target} PRIVATE -Wdouble-promotion)
+  endif()
+  target_link_options(${target} PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+endfunction()
+
+spart_image(spart_controller main.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp)
+# Instruction counts per call (cost.cpp): QEMU with -icount shift=6 (64 ns per instruction).
+spart_image(spart_cost cost.cpp)
 
 enable_testing()
 # The image on QEMU's board: its exit status (0 = outcome matches the host's) decides.
 add_test(NAME spart_controller_${SPART_ARM_QEMU_MACHINE} COMMAND spart_controller)
 set_tests_properties(spart_controller_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEOUT 120
   FAIL_REGULAR_EXPRESSION "MISMATCH;fault")
+add_test(NAME spart_cost_${SPART_ARM_QEMU_MACHINE}
+  COMMAND qemu-system-arm -M ${SPART_ARM_QEMU_MACHINE} -display none -monitor none -serial null
+          -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost
+          -icount shift=6 -kernel $<TARGET_FILE:spart_cost>)
+set_tests_properties(spart_cost_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "fault")
 # No heap, no exceptions in the final image; its section sizes.
 add_test(NAME spart_controller_symbols
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_controller> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
 # The check can fail: an image that uses malloc must be refused.
-add_executable(heap_probe heap_probe.cpp startup.cpp)
-set_target_properties(heap_probe PROPERTIES SUFFIX .elf)
-target_compile_options(heap_probe PRIVATE -O2)
-target_link_options(heap_probe PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+spart_image(heap_probe heap_probe.cpp)
 add_test(NAME spart_image_check_finds_the_heap
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:heap_probe> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
 set_tests_properties(spart_image_check_finds_the_heap PROPERTIES WILL_FAIL TRUE)

@@ -18,38 +18,54 @@ struct LoopReport {
   Scalar max_path_error = Scalar(0);  ///< m, |end-effector - reference| over the control steps
 };
 
-template <class Scalar>
+/// What the loop does on a given arm: where it starts, which rows of the end-effector's twist it
+/// controls and where the reference point goes.
+template <class Scalar, int N>
+struct LoopSetup {
+  DhModel<Scalar, N, N> arm;
+  VectorN<Scalar, N> initial_joints = VectorN<Scalar, N>::Zero();
+  Vector6<Scalar> task_rows = Vector6<Scalar>::Ones();  ///< [omega; v] rows controlled
+  Vector3<Scalar> offset = Vector3<Scalar>::Zero();     ///< path of the reference point (m)
+};
+
+template <class Scalar, int N>
 class ControlLoop {
  public:
-  static constexpr int N = 4;
   static constexpr int plant_steps_per_control = 10;
   static constexpr Scalar control_period() { return Scalar(0.01); }
   static constexpr Scalar path_time() { return Scalar(2); }
 
-  ControlLoop()
-      : arm_(nps_arm<Scalar>()), kin_(arm_.model), dyn_(arm_.model), plant_(arm_.model),
-        rates_(arm_.model, rates_options(arm_)), torques_(arm_.model, torque_options()) {
-    state_.joint_positions << Scalar(0.161), Scalar(-0.694), Scalar(-0.007), Scalar(1.578);
+  explicit ControlLoop(const LoopSetup<Scalar, N>& setup)
+      : arm_(setup.arm), offset_(setup.offset), kin_(arm_.model), dyn_(arm_.model), plant_(arm_.model),
+        rates_(arm_.model, rates_options(arm_, setup.task_rows)), torques_(arm_.model, torque_options()) {
+    state_.joint_positions = setup.initial_joints;
     q_ref_ = state_.joint_positions;
     update();
     start_ = end_effector();
   }
 
-  /// One control step and the plant steps it drives.
+  /// One control period: the controller, then the plant steps it drives.
   void step() noexcept {
+    control();
+    advance();
+  }
+
+  /// What the flight computer runs each period: the kinematics of the measured state, the
+  /// end-effector Jacobian and resolved motion-rate, computed-torque joint torques.
+  void control() noexcept {
+    update();
     const Scalar t = Scalar(report_.steps) * control_period();
     // Minimum-jerk timing along the line start -> start + offset.
     const Scalar s = t < path_time() ? t / path_time() : Scalar(1);
     const Scalar blend = s * s * s * (Scalar(10) - Scalar(15) * s + Scalar(6) * s * s);
     const Scalar speed = t < path_time() ? Scalar(30) * s * s * (Scalar(1) - s) * (Scalar(1) - s) / path_time() : Scalar(0);
-    const Vector3<Scalar> offset(Scalar(-0.3), Scalar(0.25), Scalar(0));
-    const Vector3<Scalar> reference = start_ + blend * offset;
+    const Vector3<Scalar> reference = start_ + blend * offset_;
     const Vector3<Scalar> p = end_effector();
     const Scalar error = (p - reference).norm();
     if (error > report_.max_path_error) report_.max_path_error = error;
 
     Vector6<Scalar> twist = Vector6<Scalar>::Zero();
-    twist.template tail<3>() = speed * offset + Scalar(5) * (reference - p);
+    twist.template tail<3>() = speed * offset_ + Scalar(5) * (reference - p);
     const Vector6<Scalar> momentum = Vector6<Scalar>::Zero();  // starts at rest, no external force
     const VectorN<Scalar, N>& qdot_ref = rates_(arm_.model, kin_, dyn_, twist, momentum);
     q_ref_ += control_period() * qdot_ref;
@@ -58,25 +74,39 @@ class ControlLoop {
     const bool controlled = rates_.ok() && torques_(arm_.model, kin_, dyn_, state_.joint_positions, q_ref_, qdot_ref, zero,
                                                     Vector6<Scalar>::Zero(), no_wrenches);
     forces_.joints = torques_.torques();
+    report_.ok = report_.ok && controlled;
+  }
+
+  /// The plant over one control period (10 RK4 steps of the O(n) forward dynamics).
+  void advance() noexcept {
     bool integrated = true;
     for (int k = 0; k < plant_steps_per_control; ++k)
       integrated = plant_.step(arm_.model, state_, control_period() / Scalar(plant_steps_per_control), forces_) && integrated;
-    report_.ok = report_.ok && controlled && integrated;
+    report_.ok = report_.ok && integrated;
     ++report_.steps;
     update();
+  }
+
+  /// One plant step of 1 ms with the torques held.
+  bool plant_step() noexcept {
+    return plant_.step(arm_.model, state_, control_period() / Scalar(plant_steps_per_control), forces_);
   }
 
   const FloatingBaseState<Scalar, N>& state() const noexcept { return state_; }
   const LoopReport<Scalar>& report() const noexcept { return report_; }
   Vector3<Scalar> end_effector() const noexcept { return point_on_body(kin_, N, arm_.end_effector.p); }
+  const Model<Scalar, N, N>& model() const noexcept { return arm_.model; }
+  KinematicsData<Scalar, N>& kinematics() noexcept { return kin_; }
+  DynamicsData<Scalar, N>& dynamics() noexcept { return dyn_; }
 
  private:
-  static typename ResolvedMotionRate<Scalar, N>::Options rates_options(const DhModel<Scalar, N, N>& arm) {
+  static typename ResolvedMotionRate<Scalar, N>::Options rates_options(const DhModel<Scalar, N, N>& arm,
+                                                                       const Vector6<Scalar>& rows) {
     typename ResolvedMotionRate<Scalar, N>::Options o;
     o.body = N;
     o.point = arm.end_effector.p;
     o.floating_base = true;
-    o.task_rows << Scalar(0), Scalar(0), Scalar(0), Scalar(1), Scalar(1), Scalar(0);  // planar x, y
+    o.task_rows = rows;
     o.damping = Scalar(1e-3);
     return o;
   }
@@ -92,6 +122,7 @@ class ControlLoop {
   }
 
   DhModel<Scalar, N, N> arm_;
+  Vector3<Scalar> offset_;
   KinematicsData<Scalar, N> kin_;
   DynamicsData<Scalar, N> dyn_;
   FloatingBasePlant<Scalar, N> plant_;
@@ -103,6 +134,41 @@ class ControlLoop {
   Vector3<Scalar> start_ = Vector3<Scalar>::Zero();
   LoopReport<Scalar> report_{};
 };
+
+/// The NPS floating-simulator arm (4 joints, planar): the end-effector's x, y follow a 0.39 m line.
+template <class Scalar>
+LoopSetup<Scalar, 4> nps_setup() {
+  LoopSetup<Scalar, 4> s{nps_arm<Scalar>()};
+  s.initial_joints << Scalar(0.161), Scalar(-0.694), Scalar(-0.007), Scalar(1.578);
+  s.task_rows << Scalar(0), Scalar(0), Scalar(0), Scalar(1), Scalar(1), Scalar(0);
+  s.offset << Scalar(-0.3), Scalar(0.25), Scalar(0);
+  return s;
+}
+
+/// A 7-joint spatial arm on a floating base (base 100 kg, 1 m cube; links 10 kg, 0.4 m, axes
+/// alternating by +-90 deg twists): the end-effector's x, y, z follow a 0.29 m line.
+template <class Scalar>
+LoopSetup<Scalar, 7> seven_joint_setup() {
+  DhTable<Scalar, 7> t;
+  t.base_mass = Scalar(100);
+  t.base_inertia = Matrix3<Scalar>::Identity() * (Scalar(100) * Scalar(2) / Scalar(12));
+  t.base_to_first_joint.p << Scalar(0), Scalar(0), Scalar(0.5);
+  const Scalar half_pi = Scalar(1.5707963267948966);
+  for (int i = 0; i < 7; ++i) {
+    DhRow<Scalar>& r = t.rows[static_cast<std::size_t>(i)];
+    r.a = Scalar(0.4);
+    r.alpha = i % 2 == 0 ? half_pi : -half_pi;
+    r.com_to_next << Scalar(0.2), Scalar(0), Scalar(0);
+    r.mass = Scalar(10);
+    r.inertia.diagonal() << Scalar(10) * Scalar(0.005) / Scalar(12), Scalar(10) * Scalar(0.1625) / Scalar(12),
+        Scalar(10) * Scalar(0.1625) / Scalar(12);
+  }
+  LoopSetup<Scalar, 7> s{model_from_dh(t).value};
+  s.initial_joints << Scalar(0.3), Scalar(0.5), Scalar(-0.4), Scalar(0.8), Scalar(0.2), Scalar(-0.6), Scalar(0.4);
+  s.task_rows << Scalar(0), Scalar(0), Scalar(0), Scalar(1), Scalar(1), Scalar(1);
+  s.offset << Scalar(-0.2), Scalar(0.15), Scalar(0.1);
+  return s;
+}
 
 /// Number of control steps the images run (3 s of the maneuver).
 inline constexpr int loop_steps = 300;
@@ -116,7 +182,7 @@ struct Outcome {
 };
 
 template <class Scalar>
-Outcome<Scalar> outcome(const ControlLoop<Scalar>& loop) noexcept {
+Outcome<Scalar> outcome(const ControlLoop<Scalar, 4>& loop) noexcept {
   Outcome<Scalar> o;
   const auto& x = loop.state();
   int k = 0;

@@ -45,13 +45,14 @@ std::uint32_t stack_used() {
 }
 
 // The loop lives in static storage, built in place: no heap, and no destructor to register.
-alignas(spart::embedded::ControlLoop<Scalar>) unsigned char storage[sizeof(spart::embedded::ControlLoop<Scalar>)];
+using Loop = spart::embedded::ControlLoop<Scalar, 4>;
+alignas(Loop) unsigned char storage[sizeof(Loop)];
 
 }  // namespace
 
 extern "C" int controller_main() {  // called by Reset_Handler (startup.cpp)
   using spart::embedded::Text;
-  auto* loop = new (storage) spart::embedded::ControlLoop<Scalar>();
+  auto* loop = new (storage) Loop(spart::embedded::nps_setup<Scalar>());
   paint_free_stack();
   loop->step();
   const std::uint32_t step_stack = stack_used();

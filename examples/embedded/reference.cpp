@@ -8,11 +8,19 @@
 #include <cstdio>
 
 int main() {
-  spart::embedded::ControlLoop<double> loop;
-  spart::embedded::ControlLoop<float> single;
+  spart::embedded::ControlLoop<double, 4> loop(spart::embedded::nps_setup<double>());
+  spart::embedded::ControlLoop<float, 4> single(spart::embedded::nps_setup<float>());
+  spart::embedded::ControlLoop<double, 7> seven(spart::embedded::seven_joint_setup<double>());
   for (int k = 0; k < spart::embedded::loop_steps; ++k) {
     loop.step();
     single.step();
+    seven.step();
+  }
+  // The 7-joint loop (whose cost the instruction-count image measures) must work too.
+  if (!seven.report().ok || !(seven.report().max_path_error < 5e-3)) {
+    std::fprintf(stderr, "spart-embedded-reference: the 7-joint loop: ok %d, path error %g m\n", seven.report().ok,
+                 seven.report().max_path_error);
+    return 1;
   }
   if (!loop.report().ok || !single.report().ok) {
     std::fprintf(stderr, "spart-embedded-reference: the loop failed on the host\n");
