@@ -15,8 +15,10 @@ set(CMAKE_C_FLAGS_INIT "${SPART_ARM_COMMON}")
 set(CMAKE_CXX_FLAGS_INIT
     "${SPART_ARM_COMMON} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${SPART_ARM_COMMON}")
-# newlib-nano for memcpy/memset and libm; no startup files (the image brings its own).
-set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs -nostartfiles -Wl,--gc-sections")
+# newlib-nano (memcpy/memset, libm) and libnosys's stubs; gc-sections. Your project brings the
+# startup code and linker script of its part (a vendor's, or examples/embedded's with
+# -nostartfiles); newlib's crt0 links when you do not.
+set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
 
 set(CMAKE_FIND_ROOT_PATH /usr/lib/arm-none-eabi)
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
@@ -24,8 +26,9 @@ set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 
-# Tests run the image on QEMU's model of the board; semihosting carries its output and exit
-# status (docs/embedded.md). CTest appends the image's path after -kernel.
+# Tests run an image on QEMU's model of the board (only an image with a vector table and the
+# board's memory map, like examples/embedded's, boots there); semihosting carries its output and
+# exit status (docs/embedded.md). CTest appends the image's path after -kernel.
 set(CMAKE_CROSSCOMPILING_EMULATOR
     qemu-system-arm -M ${SPART_ARM_QEMU_MACHINE} -display none -monitor none -serial null
     -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost -kernel)

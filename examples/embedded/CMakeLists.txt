@@ -1,7 +1,8 @@
 # Bare-metal controller images for Cortex-M (docs/embedded.md): a project of its own, configured
-# with one of the Cortex-M toolchain files and the host program that makes the expected values:
-#   cmake -S examples/embedded -B build/cortex-m7 --toolchain cmake/toolchains/cortex-m7.cmake \
-#         -DSPART_EMBEDDED_REFERENCE=build/release/examples/spart-embedded-reference
+# with one of the Cortex-M toolchain files and the host program that makes the expected values
+# (from the top of the repository; the paths must be absolute):
+#   cmake -S examples/embedded -B build/cortex-m7 -G Ninja --toolchain $PWD/cmake/toolchains/cortex-m7.cmake \
+#         -DSPART_EMBEDDED_REFERENCE=$PWD/build/release/examples/spart-embedded-reference
 #   cmake --build build/cortex-m7 && ctest --test-dir build/cortex-m7
 # (scripts/embedded does all of it for both cores.)
 cmake_minimum_required(VERSION 3.25)
@@ -32,12 +33,16 @@ function(spart_image target)
   target_link_libraries(${target} PRIVATE spart::spart)
   # NDEBUG: an assert would bring fprintf, and with it the heap. EIGEN_NO_IO: no iostream code.
   target_compile_definitions(${target} PRIVATE NDEBUG EIGEN_NO_IO)
-  target_compile_options(${target} PRIVATE -O2 -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+  # -fno-math-errno: sqrt without errno (newlib's reentrancy data stays out); -Wstack-usage: any
+  # frame over 8 kB or of unbounded size (alloca, variable-length arrays) is an error.
+  target_compile_options(${target} PRIVATE -O2 -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wstack-usage=8192 -Werror=stack-usage=8192)
   if(SPART_ARM_SCALAR STREQUAL "float")
     target_compile_definitions(${target} PRIVATE SPART_EMBEDDED_FLOAT)
     target_compile_options(${target} PRIVATE -Wdouble-promotion)
   endif()
-  target_link_options(${target} PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
+  # The image brings its own startup code (startup.cpp) and memory map (link.ld).
+  target_link_options(${target} PRIVATE -nostartfiles -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
     -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
 endfunction()
@@ -57,10 +62,13 @@ add_test(NAME spart_cost_${SPART_ARM_QEMU_MACHINE}
           -icount shift=6 -kernel $<TARGET_FILE:spart_cost>)
 set_tests_properties(spart_cost_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "fault")
 # No heap, no exceptions in the final image; its section sizes.
-add_test(NAME spart_controller_symbols
-  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_controller> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
+foreach(image spart_controller spart_cost)
+  add_test(NAME ${image}_symbols
+    COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${image}> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
+endforeach()
 # The check can fail: an image that uses malloc must be refused.
 spart_image(heap_probe heap_probe.cpp)
 add_test(NAME spart_image_check_finds_the_heap
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:heap_probe> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
-set_tests_properties(spart_image_check_finds_the_heap PROPERTIES WILL_FAIL TRUE)
+# Passes only when the check fails for the right reason (not for a missing file or tool).
+set_tests_properties(spart_image_check_finds_the_heap PROPERTIES PASS_REGULAR_EXPRESSION "the image links .*malloc")

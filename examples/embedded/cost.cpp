@@ -31,17 +31,21 @@ double ticks_per_instruction = 0;
 std::uint32_t known_loop(int n) {
   const std::uint32_t a = now();
   int r0 = n;
-  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(r0));
+  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(r0) : : "cc");
   const std::uint32_t b = now();
   return ticks(a, b) - overhead;
 }
+
+bool counts_ok = true;  // every measured call well inside the 24-bit counter
 
 template <class F>
 long count(F&& f) {
   const std::uint32_t a = now();
   f();
   const std::uint32_t b = now();
-  return static_cast<long>(static_cast<double>(ticks(a, b) - overhead) / ticks_per_instruction + 0.5);
+  const std::uint32_t t = ticks(a, b);
+  if (t >= (1u << 23)) counts_ok = false;  // could have wrapped
+  return static_cast<long>(static_cast<double>(t - overhead) / ticks_per_instruction + 0.5);
 }
 
 template <int N>
@@ -51,7 +55,7 @@ spart::embedded::LoopSetup<Scalar, N> setup() {
 }
 
 template <int N>
-void measure(const char* name, unsigned char* storage) {
+bool measure(const char* name, unsigned char* storage) {
   using Loop = spart::embedded::ControlLoop<Scalar, N>;
   auto* loop = new (storage) Loop(setup<N>());
   for (int k = 0; k < 20; ++k) loop->step();  // a moving state, not the start at rest
@@ -79,7 +83,8 @@ void measure(const char* name, unsigned char* storage) {
   const long plant = count([&] { loop->plant_step(); });
   spart::embedded::Text t;
   (t << "| " << name << " | " << (sizeof(Scalar) == 4 ? "float" : "double") << " | " << kinematics << " | " << fd << " | "
-     << id << " | " << h << " | " << control << " | " << plant << " |").print();
+     << id << " | " << h << " | " << control << " | " << plant << " | " << control + 10 * plant << " |").print();
+  return loop->report().ok;
 }
 
 alignas(spart::embedded::ControlLoop<Scalar, 7>) unsigned char storage[sizeof(spart::embedded::ControlLoop<Scalar, 7>)];
@@ -96,12 +101,17 @@ extern "C" int controller_main() {
   spart::embedded::Text t;
   (t << "calibration: " << ticks_per_instruction << " SysTick ticks per instruction (overhead " << overhead
      << " ticks)").print();
-  if (!(ticks_per_instruction > 1.0)) {
+  const double off = ticks_per_instruction - 1.6;
+  if (!(off < 1e-4 && off > -1e-4)) {
     (t << "run this image with -icount shift=6 (ticks per instruction must be 1.6)").print();
     return 2;
   }
-  (t << "| arm | scalar | kinematics + velocities | forward dynamics | inverse dynamics | H | control step | plant step (RK4) |").print();
-  measure<4>("NPS arm, 4 joints", storage);
-  measure<7>("7-joint arm", storage);
+  (t << "| arm | scalar | kinematics + velocities | forward dynamics | inverse dynamics | H | control step | plant step (RK4) | control period with 10 plant steps |").print();
+  const bool ok4 = measure<4>("NPS arm, 4 joints", storage);
+  const bool ok7 = measure<7>("7-joint arm", storage);
+  if (!ok4 || !ok7 || !counts_ok) {
+    (t << "a loop failed or a count could have wrapped: the figures are not valid").print();
+    return 1;
+  }
   return 0;
 }

@@ -15,11 +15,13 @@ using Scalar = float;
 // The host's float loop differs from its double loop by host_float_error (about 1e-5); the
 // target's float rounds differently (fused multiply-adds, newlib's sinf/cosf): 1e-4 allows 10x.
 constexpr double tolerance = 1e-4;
+static_assert(10 * spart::embedded::host_float_error <= tolerance, "the float tolerance no longer allows 10x the host's");
 #else
 using Scalar = double;
 // Same IEEE double arithmetic as the host; only contraction to fused multiply-adds and libm's
-// last bits differ, over 3000 RK4 steps of a stable closed loop: 1e-9 (m, rad) is ample.
-constexpr double tolerance = 1e-9;
+// last bits differ, over 3000 RK4 steps of a stable closed loop (measured: 5e-15). 1e-12 leaves
+// two orders of magnitude and still catches any real difference.
+constexpr double tolerance = 1e-12;
 #endif
 
 extern "C" std::uint32_t _sstack, _estack;  // link.ld
@@ -69,7 +71,8 @@ extern "C" int controller_main() {  // called by Reset_Handler (startup.cpp)
       worst_index = i;
     }
   }
-  const bool match = loop->report().ok && worst <= tolerance;
+  const bool stack_ok = _sstack == paint;  // the bottom word untouched: no overflow
+  const bool match = loop->report().ok && worst <= tolerance && stack_ok;
   Text t;
   (t << "spart-embedded: " << (sizeof(Scalar) == 4 ? "float" : "double") << ", " << spart::embedded::loop_steps
      << " control steps, loop ok " << (loop->report().ok ? "yes" : "NO")).print();
@@ -77,7 +80,7 @@ extern "C" int controller_main() {  // called by Reset_Handler (startup.cpp)
      << got.values[14] << " m").print();
   (t << "largest difference from the host (double): " << worst << " (" << spart::embedded::outcome_names[worst_index]
      << "), tolerance " << tolerance).print();
-  (t << "stack used by a control step: " << step_stack << " bytes").print();
+  (t << "stack used by a control step: " << step_stack << " bytes" << (stack_ok ? "" : " (OVERFLOW)")).print();
   (t << "result: " << (match ? "MATCH" : "MISMATCH")).print();
   return match ? 0 : 1;
 }

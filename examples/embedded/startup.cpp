@@ -8,10 +8,13 @@
 
 extern "C" {
 extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern void (*__preinit_array_start[])();
+extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
 int controller_main();  // the application (main.cpp); C++ does not let code call main()
 void Reset_Handler();
+void spart_start();
 void Fault_Handler();
 }
 
@@ -20,24 +23,46 @@ void Fault_Handler() {
   spart::embedded::exit(3);
 }
 
-void Reset_Handler() {
-  // CPACR: full access to coprocessors 10 and 11 (the FPU), before any floating-point code.
-  volatile std::uint32_t& cpacr = *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88u);
-  cpacr = cpacr | (0xFu << 20);
-  __asm__ volatile("dsb\n\tisb" ::: "memory");
+// CPACR: full access to coprocessors 10 and 11 (the FPU), in assembly so that no compiled
+// floating-point instruction can be scheduled before it; then the C++ part.
+__attribute__((naked, noreturn)) void Reset_Handler() {
+  __asm__ volatile(
+      "ldr r0, =0xE000ED88\n\t"
+      "ldr r1, [r0]\n\t"
+      "orr r1, r1, #0xF00000\n\t"
+      "str r1, [r0]\n\t"
+      "dsb\n\t"
+      "isb\n\t"
+      "b spart_start\n\t");
+}
+
+void spart_start() {
   for (std::uint32_t *src = &_sidata, *dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+  for (void (**f)() = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
   for (void (**f)() = __init_array_start; f < __init_array_end; ++f) (*f)();
   spart::embedded::exit(controller_main());
 }
 
-// Initial stack pointer, reset, then NMI, HardFault, MemManage, BusFault, UsageFault.
-__attribute__((section(".isr_vector"), used)) void* const vector_table[] = {
+// The 16 system entries of the ARMv7-M vector table: initial stack pointer, reset, then NMI,
+// HardFault, MemManage, BusFault, UsageFault, 4 reserved, SVCall, DebugMonitor, reserved,
+// PendSV, SysTick. Every exception ends the run with status 3 (the images enable no interrupt
+// and need no IRQ entries).
+__attribute__((section(".isr_vector"), used)) void* const vector_table[16] = {
     &_estack,
     reinterpret_cast<void*>(&Reset_Handler),
-    reinterpret_cast<void*>(&Fault_Handler),
-    reinterpret_cast<void*>(&Fault_Handler),
-    reinterpret_cast<void*>(&Fault_Handler),
-    reinterpret_cast<void*>(&Fault_Handler),
-    reinterpret_cast<void*>(&Fault_Handler),
+    reinterpret_cast<void*>(&Fault_Handler),  // NMI
+    reinterpret_cast<void*>(&Fault_Handler),  // HardFault
+    reinterpret_cast<void*>(&Fault_Handler),  // MemManage
+    reinterpret_cast<void*>(&Fault_Handler),  // BusFault
+    reinterpret_cast<void*>(&Fault_Handler),  // UsageFault
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    reinterpret_cast<void*>(&Fault_Handler),  // SVCall
+    reinterpret_cast<void*>(&Fault_Handler),  // DebugMonitor
+    nullptr,
+    reinterpret_cast<void*>(&Fault_Handler),  // PendSV
+    reinterpret_cast<void*>(&Fault_Handler),  // SysTick
 };

@@ -57,7 +57,10 @@ void resize_if_dynamic(Array<T, Size>& a, int n) {
 /// taken at these sizes) still links malloc and free into a bare-metal image (docs/embedded.md).
 template <class Factorization, class Derived>
 void solve_in_place_by_columns(const Factorization& factorization, Eigen::MatrixBase<Derived>& X) noexcept {
-  for (Eigen::Index c = 0; c < X.cols(); ++c) factorization.solveInPlace(X.col(c));
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    auto column = X.col(c);  // an lvalue: LDLT's solveInPlace takes a non-const reference
+    factorization.solveInPlace(column);
+  }
 }
 }  // namespace detail
 

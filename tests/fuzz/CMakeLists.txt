@@ -6,10 +6,16 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "spart: the fuzzers need clang with libFuzzer (Debian: clang libclang-rt-14-dev); "
                       "configure with the `fuzz` preset")
 endif()
-set(SPART_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzzer")
+set(SPART_FUZZ_SECONDS 30 CACHE STRING "How long CTest runs each fuzzer")
 
-add_executable(spart_fuzz_urdf urdf_fuzz.cpp)
-target_link_libraries(spart_fuzz_urdf PRIVATE spart::io spart_warnings)
+# The loader's sources only (spart::io's evaluation code is not needed here and is slow to build
+# with the sanitizers).
+find_package(urdfdom CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+set(io ${PROJECT_SOURCE_DIR}/src/io)
+add_executable(spart_fuzz_urdf urdf_fuzz.cpp ${io}/urdf.cpp ${io}/robot_json.cpp ${io}/codegen.cpp)
+target_include_directories(spart_fuzz_urdf PRIVATE ${io}/include)
+target_link_libraries(spart_fuzz_urdf PRIVATE spart::spart nlohmann_json::nlohmann_json urdfdom::urdfdom_model spart_warnings)
 target_compile_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 target_link_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 

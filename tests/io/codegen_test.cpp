@@ -1,11 +1,9 @@
 // Generated model headers (`spart codegen`, run at build time on every model in tests/data/models
 // that has a moving joint; odd_names.urdf checks the escaping of names):
-// each builds the runtime-loaded model bit for bit (double, and float as a cast of it), and the
-// fixed-size algorithms on it give the runtime-sized algorithms' numbers to round-off.
-#include "../support/random_models.hpp"
-#include "../support/reference.hpp"
-#include "spart/io/evaluate.hpp"
-#include "spart/io/urdf.hpp"
+// each builds the runtime-loaded model bit for bit (double, and float as a cast of it). The
+// quantities from the fixed-size algorithms are checked per model in generated files
+// (codegen_quantities_<model>.cpp, one translation unit each, see tests/CMakeLists.txt).
+#include "codegen_support.hpp"
 
 #include "generated_models.inc"  // SPART_GENERATED(namespace, "file stem") for every model
 
@@ -13,14 +11,6 @@
 
 namespace spart::test::codegen {
 namespace {
-
-io::NamedModel runtime_model(const std::string& stem) {
-  io::UrdfOptions o;
-  o.spart_mass_properties = true;  // the generator ran with --spart-inertia too
-  auto loaded = io::model_from_urdf_file(std::string(SPART_TEST_DATA_DIR) + "/models/" + stem + ".urdf", o);
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.value;
-}
 
 /// Bitwise equality of two bodies (every field; NaN cannot occur in a validated model).
 template <class Scalar>
@@ -69,34 +59,6 @@ void check_model(const char* stem, const Generated& generated, const char* const
 SPART_GENERATED_MODELS
 #undef SPART_GENERATED
 
-/// Every SPART quantity at random states: fixed-size algorithms on the generated model
-/// against runtime-sized ones on the loaded model. Both compute the same sums in possibly
-/// different orders (Eigen's fixed and dynamic kernels): relative 1e-12 of each output's size.
-template <class Generated>
-void check_quantities(const char* stem, const Generated& generated) {
-  const ModelXd runtime = runtime_model(stem).model;
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 3; ++trial) {
-    State s = random_state(rng, runtime.num_coordinates(), runtime.num_links());
-    io::Outputs a = io::evaluate_kinematics(generated, s), b = io::evaluate_kinematics(runtime, s);
-    io::Outputs ad = io::evaluate_dynamics(generated, s), bd = io::evaluate_dynamics(runtime, s);
-    a.mat.insert(ad.mat.begin(), ad.mat.end());
-    b.mat.insert(bd.mat.begin(), bd.mat.end());
-    a.stacks.insert(ad.stacks.begin(), ad.stacks.end());
-    b.stacks.insert(bd.stacks.begin(), bd.stacks.end());
-    ASSERT_EQ(a.mat.size(), b.mat.size());
-    ASSERT_GE(a.mat.size() + a.stacks.size(), 30u);
-    for (const auto& [key, m] : b.mat) SPART_EXPECT_NEAR_REL(a.mat.at(key), m, 1e-12, std::string(stem) + " " + key);
-    for (const auto& [key, list] : b.stacks)
-      for (std::size_t k = 0; k < list.size(); ++k)
-        SPART_EXPECT_NEAR_REL(a.stacks.at(key)[k], list[k], 1e-12, std::string(stem) + " " + key);
-  }
-}
-
-#define SPART_GENERATED(ns, stem) \
-  TEST(Codegen, ns##_FixedSizeAlgorithmsMatchRuntimeSized) { check_quantities(stem, ns::make_model()); }
-SPART_GENERATED_MODELS
-#undef SPART_GENERATED
 
 }  // namespace
 }  // namespace spart::test::codegen
