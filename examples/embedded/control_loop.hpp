@@ -40,7 +40,7 @@ class ControlLoop {
         rates_(arm_.model, rates_options(arm_, setup.task_rows)), torques_(arm_.model, torque_options()) {
     state_.joint_positions = setup.initial_joints;
     q_ref_ = state_.joint_positions;
-    update();
+    sense();
     start_ = end_effector();
   }
 
@@ -50,10 +50,16 @@ class ControlLoop {
     advance();
   }
 
-  /// What the flight computer runs each period: the kinematics of the measured state, the
-  /// end-effector Jacobian and resolved motion-rate, computed-torque joint torques.
+  /// The kinematics and velocities of the current (measured) state: the start of every
+  /// control step on a flight computer.
+  void sense() noexcept {
+    update_kinematics(arm_.model, kin_, state_.base_rotation(), state_.base_position, state_.joint_positions,
+                      state_.base_velocity, state_.joint_rates);
+  }
+
+  /// The rest of a control step, on the kinematics of sense(): the end-effector Jacobian and
+  /// resolved motion-rate, computed-torque joint torques.
   void control() noexcept {
-    update();
     const Scalar t = Scalar(report_.steps) * control_period();
     // Minimum-jerk timing along the line start -> start + offset.
     const Scalar s = t < path_time() ? t / path_time() : Scalar(1);
@@ -84,7 +90,7 @@ class ControlLoop {
       integrated = plant_.step(arm_.model, state_, control_period() / Scalar(plant_steps_per_control), forces_) && integrated;
     report_.ok = report_.ok && integrated;
     ++report_.steps;
-    update();
+    sense();  // the next control step's kinematics (and the outcome's end-effector)
   }
 
   /// One plant step of 1 ms with the torques held.
@@ -116,11 +122,6 @@ class ControlLoop {
     o.damping.setConstant(Scalar(40));
     return o;
   }
-  void update() noexcept {
-    update_kinematics(arm_.model, kin_, state_.base_rotation(), state_.base_position, state_.joint_positions,
-                      state_.base_velocity, state_.joint_rates);
-  }
-
   DhModel<Scalar, N, N> arm_;
   Vector3<Scalar> offset_;
   KinematicsData<Scalar, N> kin_;

@@ -79,7 +79,10 @@ bool measure(const char* name, unsigned char* storage) {
   const long fd = count([&] { spart::forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot, qddot); });
   const long id = count([&] { spart::inverse_dynamics(model, kin, dyn, u0dot_des, qddot_des, wF0, wFm, base_force, joint_force); });
   const long h = count([&] { spart::generalized_inertia(model, kin, dyn, H); });
-  const long control = count([&] { loop->control(); });
+  const long control = count([&] {  // a whole control step: sense, then control
+    loop->sense();
+    loop->control();
+  });
   const long plant = count([&] { loop->plant_step(); });
   spart::embedded::Text t;
   (t << "| " << name << " | " << (sizeof(Scalar) == 4 ? "float" : "double") << " | " << kinematics << " | " << fd << " | "

@@ -321,17 +321,14 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
   // A massless root tied to one body by a fixed or floating joint is not a body of its own
   // (a `world` frame, a footprint): that body is the base.
   const urdf::Link* base = root.get();
-  std::set<std::string> merged, merged_links;  // joints and links above the base
+  std::set<std::string> merged;  // joints above the base
   for (;;) {
     const auto& kids = children_of(base->name);
     if (!massless(*base) || kids.size() != 1 ||
         (kids[0]->type != urdf::Joint::FIXED && kids[0]->type != urdf::Joint::FLOATING))
       break;
     merged.insert(kids[0]->name);
-    merged_links.insert(base->name);
-    const urdf::LinkConstSharedPtr next = urdf.getLink(kids[0]->child_link_name);
-    if (!next) throw UrdfError{"joint " + in_quotes(kids[0]->name) + ": child link " + in_quotes(kids[0]->child_link_name) + " not found"};
-    base = next.get();
+    base = urdf.getLink(kids[0]->child_link_name).get();  // declared: check_tree
   }
   for (const auto& [name, joint] : urdf.joints_) {
     if (merged.count(name)) continue;
@@ -353,17 +350,11 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
   while (!stack.empty()) {
     const urdf::Joint* j = stack.back();
     stack.pop_back();
-    if (!urdf.getLink(j->child_link_name))
-      throw UrdfError{"joint " + in_quotes(j->name) + ": child link " + in_quotes(j->child_link_name) + " not found"};
-    if (!index.emplace(j->child_link_name, static_cast<int>(order.size()) + 1).second)  // check_tree rules it out
-      throw UrdfError{"link " + in_quotes(j->child_link_name) + " is reached twice"};
+    index.emplace(j->child_link_name, static_cast<int>(order.size()) + 1);  // a tree: each link once (check_tree)
     order.push_back(j);
     const auto& kids = children_of(j->child_link_name);
     stack.insert(stack.end(), kids.rbegin(), kids.rend());
   }
-  for (const auto& [name, link] : urdf.links_)
-    if (!index.count(name) && !merged_links.count(name))
-      throw UrdfError{"link " + in_quotes(name) + " is not connected to the base " + in_quotes(base->name)};
 
   // A base with neither mass nor inertia (with its fixed-joint descendants) that carries a
   // single moving joint: the base's motion and that joint are redundant, H is singular.
