@@ -57,6 +57,9 @@ if(SPART_INSTALL)
   else()
     set(SPART_HAS_IO FALSE)
   endif()
+  if(NOT DEFINED SPART_WITH_URDF)
+    set(SPART_WITH_URDF OFF)
+  endif()
   configure_package_config_file(cmake/spartConfig.cmake.in ${PROJECT_BINARY_DIR}/spartConfig.cmake
     INSTALL_DESTINATION ${SPART_CONFIG_DIR})
   # Header-only core: the version file must not pin the architecture.

@@ -17,14 +17,20 @@ else()
   message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss and spart-analysis are not built")
 endif()
 
+# The analysis program and the embedded loop's host reference: OFF in the sanitizer preset,
+# which runs their algorithms in the test suite (CI time; tests/CMakeLists.txt).
+option(SPART_BUILD_EXAMPLE_TOOLS "Build spart-analysis and spart-embedded-reference" ON)
+
 # Workspace and manipulability of the planar exemplary arms (paper Fig. 5-7): CSV for
 # examples/analysis/plot.py.
-if(CLI11_FOUND)
+if(CLI11_FOUND AND SPART_BUILD_EXAMPLE_TOOLS)
   add_executable(spart-analysis analysis/main.cpp)
   target_link_libraries(spart-analysis PRIVATE spart::spart CLI11::CLI11 spart_warnings)
 endif()
 
 # The embedded images' control loop on the host: the values the Cortex-M images must reproduce
 # (examples/embedded, docs/embedded.md); tests/CMakeLists.txt runs it (it checks the tracking).
-add_executable(spart-embedded-reference embedded/reference.cpp)
-target_link_libraries(spart-embedded-reference PRIVATE spart::spart spart_warnings)
+if(SPART_BUILD_EXAMPLE_TOOLS)
+  add_executable(spart-embedded-reference embedded/reference.cpp)
+  target_link_libraries(spart-embedded-reference PRIVATE spart::spart spart_warnings)
+endif()

@@ -1,12 +1,19 @@
 # Shared by scripts/test and scripts/demo: install what is missing, configure, build.
 # Debian packages the build needs (Debian 12 names).
-SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev)
+SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libbenchmark-dev)
+
+# scripts/bench: Python's venv and pip for PyPI `pin` (Pinocchio's headers).
+SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
 
 # The fuzzers (tests/fuzz): clang with libFuzzer and the sanitizer runtimes.
 SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
 # Cortex-M images (examples/embedded): the bare-metal GNU toolchain with newlib, and QEMU.
 SPART_EMBEDDED_PACKAGES=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm)
+
+# The test suite cross-compiled for aarch64 Linux and run under qemu-user (the aarch64 preset);
+# googletest holds the sources GoogleTest is built from for the target.
+SPART_AARCH64_PACKAGES=(g++-aarch64-linux-gnu qemu-user googletest)
 
 spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 

@@ -1,30 +1,51 @@
 # Host-side code: may use nlohmann-json, urdfdom, CLI11. Never part of the core.
 find_package(nlohmann_json 3 REQUIRED)
-find_package(urdfdom CONFIG)
-if(NOT urdfdom_FOUND)
-  message(FATAL_ERROR "spart: urdfdom not found (Debian: liburdfdom-dev); or configure with -DSPART_BUILD_TOOLS=OFF")
+# OFF: spart::io reads and writes JSON only (no URDF, no load_model_file, no `spart` command),
+# for builds where urdfdom is not available for the target, e.g. the aarch64 test suite.
+option(SPART_WITH_URDF "spart::io reads URDF files (urdfdom)" ON)
+if(SPART_WITH_URDF)
+  find_package(urdfdom CONFIG)
+  if(NOT urdfdom_FOUND)
+    message(FATAL_ERROR "spart: urdfdom not found (Debian: liburdfdom-dev); or configure with -DSPART_WITH_URDF=OFF (no URDF import) or -DSPART_BUILD_TOOLS=OFF")
+  endif()
 endif()
 
-add_library(spart_io STATIC io/robot_json.cpp io/evaluate.cpp io/urdf.cpp io/load.cpp io/codegen.cpp)
+add_library(spart_io STATIC io/robot_json.cpp io/evaluate.cpp io/codegen.cpp)
+if(SPART_WITH_URDF)
+  target_sources(spart_io PRIVATE io/urdf.cpp io/load.cpp)
+  target_link_libraries(spart_io PRIVATE urdfdom::urdfdom_model)
+endif()
 add_library(spart::io ALIAS spart_io)
 set_target_properties(spart_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_include_directories(spart_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(spart_io PUBLIC spart::spart nlohmann_json::nlohmann_json
-  PRIVATE urdfdom::urdfdom_model $<BUILD_INTERFACE:spart_warnings>)
+  PRIVATE $<BUILD_INTERFACE:spart_warnings>)
 
 if(SPART_INSTALL)
   install(DIRECTORY io/include/spart DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 set(SPART_EXPORT_TARGETS ${SPART_EXPORT_TARGETS} spart_io PARENT_SCOPE)
 
+# `spart bench` (docs/performance.md): a library the command links.
+option(SPART_BUILD_BENCH "Build `spart bench` (needs Google Benchmark)" ON)
+if(SPART_WITH_URDF AND SPART_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 # The `spart` command line (docs/cli.md): CLI11, a Debian package (libcli11-dev).
 find_package(CLI11 2 CONFIG)
-if(CLI11_FOUND)
+if(NOT SPART_WITH_URDF)
+  message(STATUS "spart: SPART_WITH_URDF is OFF, the spart command is not built")
+elseif(CLI11_FOUND)
   add_executable(spart_cli cli/main.cpp)
   set_target_properties(spart_cli PROPERTIES OUTPUT_NAME spart)
   target_link_libraries(spart_cli PRIVATE spart::io CLI11::CLI11 spart_warnings)
+  if(TARGET spart_bench)
+    target_link_libraries(spart_cli PRIVATE spart_bench)
+    target_compile_definitions(spart_cli PRIVATE SPART_HAVE_BENCH)
+  endif()
   if(SPART_INSTALL)
     install(TARGETS spart_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

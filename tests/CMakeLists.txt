@@ -1,4 +1,17 @@
-find_package(GTest REQUIRED)
+# Cross builds (e.g. the aarch64 suite, docs/embedded.md): Debian's libgtest-dev is built for
+# the host, so GoogleTest is built for the target from Debian's sources (package googletest,
+# which libgtest-dev depends on). CTest runs the tests through CMAKE_CROSSCOMPILING_EMULATOR.
+if(CMAKE_CROSSCOMPILING)
+  set(SPART_GOOGLETEST_SOURCE_DIR /usr/src/googletest CACHE PATH "GoogleTest's sources, built for the target")
+  if(NOT EXISTS ${SPART_GOOGLETEST_SOURCE_DIR}/CMakeLists.txt)
+    message(FATAL_ERROR "spart: no GoogleTest sources in ${SPART_GOOGLETEST_SOURCE_DIR} (Debian: googletest)")
+  endif()
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${SPART_GOOGLETEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
 add_library(spart_test_support STATIC support/reference.cpp)
@@ -20,8 +33,13 @@ macro(spart_test_group name)
 endmacro()
 spart_test_group(kinematics attitude_test.cpp model/validate_test.cpp model/dh_test.cpp
   kinematics/reference_test.cpp kinematics/independent_test.cpp kinematics/tree_test.cpp
-  io/robot_json_test.cpp)
-spart_test_group(float kinematics/float_test.cpp dynamics/float_test.cpp)
+  io/robot_json_test.cpp bench/chain_test.cpp)
+# float: the same algorithms in single precision. OFF in the sanitizer preset (the double
+# suite runs the same code paths under the sanitizers there; CI time).
+option(SPART_TEST_FLOAT "Build the float accuracy tests" ON)
+if(SPART_TEST_FLOAT)
+  spart_test_group(float kinematics/float_test.cpp dynamics/float_test.cpp)
+endif()
 spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.cpp
   dynamics/singular_test.cpp)
 spart_test_group(control control/controllers_test.cpp control/dynamic_controllers_test.cpp
@@ -31,9 +49,12 @@ spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_te
 add_executable(spart_tests ${spart_test_sources})
 set_target_properties(spart_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
+target_include_directories(spart_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/bench/include)  # the bench's chains
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 
 # The docs' code blocks compile and run: each is copied from the Markdown at configure time.
+# OFF in the sanitizer preset (CI time: the snippets call what the suite tests).
+option(SPART_TEST_DOC_SNIPPETS "Compile and run the docs' code blocks" ON)
 function(spart_doc_snippet markdown output)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${markdown})
   file(READ ${markdown} text)
@@ -56,14 +77,16 @@ function(spart_doc_snippet markdown output)
   file(WRITE ${output}.new "${code}")
   configure_file(${output}.new ${output} COPYONLY)  # touched only when the code changed
 endfunction()
-set(SPART_SNIPPET_DIR ${CMAKE_CURRENT_BINARY_DIR}/snippets)
-spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/control.md ${SPART_SNIPPET_DIR}/control_md_snippet.inc)
-spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/simulation.md ${SPART_SNIPPET_DIR}/simulation_md_snippet.inc)
-spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/analysis.md ${SPART_SNIPPET_DIR}/analysis_md_snippet.inc)
-add_executable(spart_doc_snippets_test doc_snippets_test.cpp)
-target_include_directories(spart_doc_snippets_test PRIVATE ${SPART_SNIPPET_DIR})
-target_link_libraries(spart_doc_snippets_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
-gtest_discover_tests(spart_doc_snippets_test DISCOVERY_TIMEOUT 60)
+if(SPART_TEST_DOC_SNIPPETS)
+  set(SPART_SNIPPET_DIR ${CMAKE_CURRENT_BINARY_DIR}/snippets)
+  spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/control.md ${SPART_SNIPPET_DIR}/control_md_snippet.inc)
+  spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/simulation.md ${SPART_SNIPPET_DIR}/simulation_md_snippet.inc)
+  spart_doc_snippet(${PROJECT_SOURCE_DIR}/docs/analysis.md ${SPART_SNIPPET_DIR}/analysis_md_snippet.inc)
+  add_executable(spart_doc_snippets_test doc_snippets_test.cpp)
+  target_include_directories(spart_doc_snippets_test PRIVATE ${SPART_SNIPPET_DIR})
+  target_link_libraries(spart_doc_snippets_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+  gtest_discover_tests(spart_doc_snippets_test DISCOVERY_TIMEOUT 60)
+endif()
 
 # The core's constraints: no heap allocation in any call, and no exceptions or RTTI needed.
 # Both are properties of the code, not of the optimization level (Eigen picks its temporaries at
@@ -89,14 +112,17 @@ if(SPART_TEST_CONSTRAINTS)
   add_test(NAME spart_no_exceptions_test COMMAND spart_no_exceptions_test)
 endif()
 
-# Consumers: find_package(spart CONFIG) from an install prefix, and add_subdirectory.
-add_test(NAME spart_package_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
-    -DCXX=${CMAKE_CXX_COMPILER}
-    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+# Consumers: find_package(spart CONFIG) from an install prefix, and add_subdirectory. A host
+# test (it configures and builds a project with the host's packages): not in cross builds.
+if(NOT CMAKE_CROSSCOMPILING AND SPART_WITH_URDF)
+  add_test(NAME spart_package_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX=${CMAKE_CXX_COMPILER}
+      "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+endif()
 
 # The main job (examples/nps_fss): its default maneuver keeps its stated bounds, and the
 # program runs, writes its log and refuses bad options with exit status 2.
@@ -117,7 +143,8 @@ function(spart_program_test name target exit args output)
     list(APPEND extra "-DMIN_LINES=${run_MIN_LINES}")
   endif()
   add_test(NAME ${name}
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> -DEXIT=${exit}
+    COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+      -DPROGRAM=$<TARGET_FILE:${target}> -DEXIT=${exit}
       -DLOG=${CMAKE_CURRENT_BINARY_DIR}/${name}.csv "-DARGS=${args}" "-DOUTPUT=${output}" ${extra}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_run.cmake)
 endfunction()
@@ -150,10 +177,13 @@ endif()
 
 # The `spart` command line (src/cli): eval against every SPART reference file, info, errors.
 # URDF import (spart::io with urdfdom); console_bridge for the log-handler check.
-find_package(urdfdom CONFIG REQUIRED)
-add_executable(spart_urdf_test io/urdf_test.cpp)
-target_link_libraries(spart_urdf_test PRIVATE spart_test_support console_bridge::console_bridge GTest::gtest_main)
-gtest_discover_tests(spart_urdf_test DISCOVERY_TIMEOUT 60)
+# Not built without URDF support (SPART_WITH_URDF=OFF, as in the aarch64 suite).
+if(SPART_WITH_URDF)
+  find_package(urdfdom CONFIG REQUIRED)
+  add_executable(spart_urdf_test io/urdf_test.cpp)
+  target_link_libraries(spart_urdf_test PRIVATE spart_test_support console_bridge::console_bridge GTest::gtest_main)
+  gtest_discover_tests(spart_urdf_test DISCOVERY_TIMEOUT 60)
+endif()
 
 if(TARGET spart_cli)
   # `spart codegen` at build time on every model in tests/data/models; the test compiles the
@@ -184,11 +214,18 @@ if(TARGET spart_cli)
   # Every quantity from the fixed-size algorithms on each generated model: one translation unit
   # per model (they compile in parallel). Release only (debug-asan sets it OFF): the sanitizers
   # see the fixed-size algorithms in the main suite, and these instantiations are slow to build.
-  option(SPART_TEST_CODEGEN_QUANTITIES "Check every quantity of each generated model" ON)
+  # Every model's header is compiled and checked bit-identical above; the quantities (~25 s of
+  # compile each) on three that cover the shapes: a serial arm, a tree with fixed joints, two
+  # arms on one base.
+  option(SPART_TEST_CODEGEN_QUANTITIES "Check every quantity of generated models" ON)
+  set(SPART_TEST_CODEGEN_QUANTITY_MODELS kuka_iiwa ManiSat_2Arm_2_2_Fixed 2_iiwa_base CACHE STRING
+    "Models of tests/data/models whose generated header is checked quantity by quantity")
   set(quantity_sources)
   if(SPART_TEST_CODEGEN_QUANTITIES)
-    foreach(model ${codegen_models})
-      get_filename_component(stem ${model} NAME_WE)
+    foreach(stem ${SPART_TEST_CODEGEN_QUANTITY_MODELS})
+      if(NOT ${CMAKE_CURRENT_SOURCE_DIR}/data/models/${stem}.urdf IN_LIST codegen_models)
+        message(FATAL_ERROR "SPART_TEST_CODEGEN_QUANTITY_MODELS: ${stem} is not a generated model of tests/data/models")
+      endif()
       string(MAKE_C_IDENTIFIER "urdf_${stem}" id)
       set(source ${generated_dir}/codegen_quantities_${id}.cpp)
       file(WRITE ${source}.new "// Generated by tests/CMakeLists.txt.\n#include \"io/codegen_support.hpp\"\n#include \"${id}.hpp\"\n\n"
@@ -206,7 +243,8 @@ if(TARGET spart_cli)
 
   add_executable(spart_cli_test cli/spart_cli_test.cpp)
   target_link_libraries(spart_cli_test PRIVATE spart_test_support GTest::gtest_main)
-  target_compile_definitions(spart_cli_test PRIVATE SPART_CLI="$<TARGET_FILE:spart_cli>")
+  target_compile_definitions(spart_cli_test PRIVATE SPART_CLI="$<TARGET_FILE:spart_cli>"
+    $<$<TARGET_EXISTS:spart_bench>:SPART_HAVE_BENCH>)
   add_dependencies(spart_cli_test spart_cli)
   gtest_discover_tests(spart_cli_test DISCOVERY_TIMEOUT 60)
 endif()

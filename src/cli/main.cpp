@@ -2,11 +2,15 @@
 //   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
 //   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
 //   spart codegen MODEL --name NAME -o FILE.hpp      a header that builds the fixed-size model
+//   spart bench [--model FILE] [--filter RE] [--json|--csv]  timings (docs/performance.md)
 // MODEL is a URDF file (.urdf, docs/urdf.md) or a SPART robot struct as JSON (the layout of
 // SPART's reference files). Exit status: 0 success, 1 bad input (message on stderr), 2 bad usage.
 #include "spart/io/codegen.hpp"
 #include "spart/io/evaluate.hpp"
 #include "spart/io/load.hpp"
+#ifdef SPART_HAVE_BENCH
+#include "spart/bench/bench.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -262,6 +266,25 @@ int main(int argc, char** argv) {
   codegen_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
   codegen_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
+#ifdef SPART_HAVE_BENCH
+  spart::bench::Options bench;
+  bool bench_csv = false, no_sweep = false, no_float = false, no_pinocchio = false;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench", "time kinematics, Jacobian, H, C, inverse and forward dynamics (docs/performance.md)");
+  bench_cmd->add_option("--model", bench.models, "also time this URDF or JSON model (runtime-sized path); repeatable");
+  bench_cmd->add_flag("--no-sweep", no_sweep, "skip the chains and the generated models (only --model files)");
+  bench_cmd->add_option("--filter", bench.filter, "only cases whose name matches (regex on model/algo/scalar/path/library)");
+  bench_cmd->add_option("--min-time", bench.min_time, "seconds per case and round")
+      ->check(CLI::Range(1e-4, 60.0))->capture_default_str();
+  bench_cmd->add_option("--rounds", bench.rounds, "interleaved rounds (median, min and max over them)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  bench_cmd->add_flag("--json", json, "print one JSON object");
+  bench_cmd->add_flag("--csv", bench_csv, "print CSV (one row per case)");
+  bench_cmd->add_flag("--no-float", no_float, "double only");
+  bench_cmd->add_flag("--no-pinocchio", no_pinocchio, "spart only, also when built with Pinocchio");
+  bench_cmd->add_flag("--spart-inertia", bench.spart_inertia, spart_inertia_help);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {  // --help exits 0; a bad command line exits 2
@@ -270,6 +293,20 @@ int main(int argc, char** argv) {
   try {
     if (info_cmd->parsed()) return info(model, urdf, json);
     if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
+#ifdef SPART_HAVE_BENCH
+    if (bench_cmd->parsed()) {
+      if (json && bench_csv) {
+        std::fprintf(stderr, "spart bench: --json and --csv exclude each other\n");
+        return 2;
+      }
+      bench.sweep = !no_sweep;
+      bench.with_float = !no_float;
+      bench.pinocchio = !no_pinocchio;
+      const int status = spart::bench::run(bench, json ? "json" : bench_csv ? "csv" : "table");
+      const int written = finish_output();
+      return status != 0 ? status : written;
+    }
+#endif
     return eval(model, urdf, state, what);
   } catch (const std::exception& e) {  // the loaders report errors; this is the last line of defence
     std::fprintf(stderr, "spart: %s\n", e.what());

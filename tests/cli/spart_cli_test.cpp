@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -234,6 +236,57 @@ TEST(SpartCli, InfoJsonOfANameThatIsNotUtf8) {
   const nlohmann::json d = nlohmann::json::parse(r.out);
   EXPECT_EQ(d["bodies"][0]["name"], "caf\xef\xbf\xbd");  // U+FFFD
 }
+
+#ifdef SPART_HAVE_BENCH
+/// `spart bench` as CI's smoke run: one JSON object in the layout of docs/performance.md, every
+/// algorithm for the compiled chain and for a URDF on the runtime-sized path, sane statistics.
+TEST(SpartBench, JsonSmokeRun) {
+  const ProgramRun r = spart("bench --spart-inertia --filter '^chain1/|^kuka_iiwa/.*/dynamic/' --model '" + urdf_file("kuka_iiwa") +
+                             "' --min-time 0.002 --rounds 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json d = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(d.contains("machine") && d.contains("results") && d.contains("fits")) << r.out;
+  EXPECT_FALSE(d["machine"]["cpu"].get<std::string>().empty());
+  const std::vector<std::string> algos = {"kinematics", "velocities", "jacobian", "H", "C", "id", "id_floating", "fd",
+                                          "fd_hsolve"};
+  std::map<std::string, int> seen;  // model/path/scalar/algo
+  for (const auto& x : d["results"]) {
+    const std::string algo = x["algo"];
+    EXPECT_NE(std::find(algos.begin(), algos.end(), algo), algos.end()) << algo;
+    const double median = x["median_ns"], lo = x["min_ns"], hi = x["max_ns"];
+    EXPECT_GT(lo, 0.0) << x.dump();
+    EXPECT_LE(lo, median) << x.dump();
+    EXPECT_LE(median, hi) << x.dump();
+    EXPECT_GE(x["calls"].get<long long>(), 3) << x.dump();
+    ++seen[x["model"].get<std::string>() + "/" + x["path"].get<std::string>() + "/" + x["scalar"].get<std::string>() +
+           "/" + algo];
+    EXPECT_EQ(x["n"].get<int>(), x["model"] == "chain1" ? 1 : 7) << x.dump();
+  }
+  for (const std::string& algo : algos) {
+    EXPECT_EQ(seen["chain1/fixed/double/" + algo], 1) << algo;
+    EXPECT_EQ(seen["kuka_iiwa/dynamic/double/" + algo], 1) << algo;
+    EXPECT_EQ(seen["kuka_iiwa/dynamic/float/" + algo], 1) << algo;
+  }
+  EXPECT_EQ(d["results"].size(), 27u);
+  EXPECT_TRUE(d["fits"].empty());  // one chain size: no slope
+}
+
+TEST(SpartBench, CsvAndErrors) {
+  const ProgramRun csv = spart("bench --filter '^chain1/fd/double' --min-time 0.001 --rounds 1 --csv");
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("model,n,algo,scalar,path,library,median_ns,min_ns,max_ns,calls\nchain1,1,fd,double,fixed,spart,", 0), 0u)
+      << csv.out;
+  const ProgramRun none = spart("bench --filter '^nothing' --rounds 1");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no case matches"), std::string::npos) << none.err;
+  EXPECT_EQ(spart("bench --filter '(' --rounds 1").status, 2);
+  EXPECT_EQ(spart("bench --json --csv").status, 2);
+  EXPECT_EQ(spart("bench --rounds 0").status, 2);
+  const ProgramRun missing = spart("bench --model /no/such.urdf --no-sweep");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("/no/such.urdf"), std::string::npos) << missing.err;
+}
+#endif
 
 }  // namespace
 }  // namespace spart::test::cli

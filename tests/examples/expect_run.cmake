@@ -1,9 +1,10 @@
 # Runs PROGRAM with ARGS (a list) and -o LOG, and checks its exit status (EXIT), that its
 # output contains OUTPUT, and, on success, that LOG holds a header and rows.
+# EMULATOR (a list, may be empty) runs it in cross builds (CMAKE_CROSSCOMPILING_EMULATOR).
 #   cmake -DPROGRAM=... -DEXIT=0 -DLOG=... -DARGS="a;b" -DOUTPUT="text" -P expect_run.cmake
 # HEADER (a regex, default "^time,base_x,") and MIN_LINES (default 100) describe the log.
 file(REMOVE ${LOG})
-execute_process(COMMAND ${PROGRAM} ${ARGS} -o ${LOG}
+execute_process(COMMAND ${EMULATOR} ${PROGRAM} ${ARGS} -o ${LOG}
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
 if(NOT status EQUAL EXIT)

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Time per call against n for each algorithm, from `spart bench --csv` (docs/performance.md).
+
+    scripts/plot_bench.py bench.csv docs/images/bench.png
+
+Needs matplotlib (scripts/bench's venv: build/pin-venv/bin/pip install matplotlib).
+Plots the chain sweep: spart at fixed sizes (double and float) and Pinocchio (double), log-log.
+"""
+import csv
+import sys
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ALGOS = ["kinematics", "velocities", "jacobian", "H", "C", "id", "id_floating", "fd", "fd_hsolve"]
+SERIES = [("spart", "fixed", "double", "-o", "spart double"), ("spart", "fixed", "float", "--s", "spart float"),
+          ("pinocchio", "dynamic", "double", ":^", "Pinocchio double")]
+
+
+def main(source: str, target: str) -> None:
+    points = defaultdict(list)
+    with open(source, newline="") as f:
+        for row in csv.DictReader(f):
+            if not row["model"].startswith("chain"):
+                continue
+            key = (row["algo"], row["library"], row["path"], row["scalar"])
+            points[key].append((int(row["n"]), float(row["median_ns"])))
+    fig, axes = plt.subplots(3, 3, figsize=(12, 11), sharex=True)
+    for ax, algo in zip(axes.flat, ALGOS):
+        for library, path, scalar, style, label in SERIES:
+            data = sorted(points.get((algo, library, path, scalar), []))
+            if data:
+                ax.plot([n for n, _ in data], [t / 1000.0 for _, t in data], style, label=label, markersize=4)
+        ax.set_title(algo)
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.set_xlabel("joints n")
+        ax.set_ylabel("µs per call")
+    axes.flat[0].legend()
+    fig.suptitle("spart bench: serial chains on a floating base (median of the rounds)")
+    fig.tight_layout()
+    fig.savefig(target, dpi=110)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,152 @@
+// The algorithms `spart bench` times, for one model type (src/bench; docs/performance.md).
+#pragma once
+
+#include "spart/bench/bench.hpp"
+#include "spart/spart.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <utility>
+
+namespace spart::bench {
+
+/// Everything one model's calls use, made once: the model, its workspaces, the state and the
+/// outputs. Every timed call starts from the state (pose, joint angles, rates, accelerations
+/// or forces) and includes the kinematics it needs, as a controller's call would.
+template <class Scalar, int N, int NB>
+struct Workbench {
+  static constexpr int NU = add_size(N, 6);
+  using ModelT = Model<Scalar, N, NB>;
+  using VectorM = VectorN<Scalar, N>;
+  using MatrixU = Eigen::Matrix<Scalar, NU, NU>;
+  using Wrenches = Eigen::Matrix<Scalar, 6, NB>;
+
+  ModelT model;
+  KinematicsData<Scalar, N, NB> kin;
+  DynamicsData<Scalar, N, NB> dyn;
+  DenseDynamicsData<Scalar, N> dense;
+  Matrix3<Scalar> R0;
+  Vector3<Scalar> r0;
+  VectorM qm, um, umdot, taum, taum_out, umdot_out;
+  Vector6<Scalar> u0, u0dot, tau0, tau0_out, u0dot_out, wF0;
+  Wrenches wFm;
+  MatrixU H, C;
+  Matrix6<Scalar> J0;
+  Matrix6N<Scalar, N> Jm;
+  int tip_body;
+  Vector3<Scalar> tip_offset;  // the end-effector point, in the last body's CoM frame
+
+  Workbench(const ModelT& m, const State& s)
+      : model(m), kin(make(m, static_cast<KinematicsData<Scalar, N, NB>*>(nullptr))),
+        dyn(make(m, static_cast<DynamicsData<Scalar, N, NB>*>(nullptr))),
+        dense(make(m, static_cast<DenseDynamicsData<Scalar, N>*>(nullptr))) {
+    const int nq = m.num_coordinates(), nl = m.num_links();
+    const auto cast = [](const Eigen::VectorXd& v) { return VectorM(v.cast<Scalar>()); };
+    R0 = s.R0.cast<Scalar>();
+    r0 = s.r0.cast<Scalar>();
+    qm = cast(s.qm);
+    um = cast(s.um);
+    umdot = cast(s.umdot);
+    taum = cast(s.taum);
+    u0 = s.u0.cast<Scalar>();
+    u0dot = s.u0dot.cast<Scalar>();
+    tau0 = s.tau0.cast<Scalar>();
+    wF0.setZero();
+    wFm.setZero(6, nl);
+    taum_out.setZero(nq);
+    umdot_out.setZero(nq);
+    H.setZero(6 + nq, 6 + nq);
+    C.setZero(6 + nq, 6 + nq);
+    Jm.setZero(6, nq);
+    tip_body = nl;
+    tip_offset = s.tip_offset.cast<Scalar>();
+  }
+
+  template <class T>
+  static T make(const ModelT& m, T*) {
+    if constexpr (N == Dynamic) return T(m);
+    else return T();
+  }
+
+  void kinematics() noexcept { forward_kinematics(model, kin, R0, r0, qm); }
+  void velocities_accelerations() noexcept {
+    forward_kinematics(model, kin, R0, r0, qm);
+    spart::velocities(model, kin, u0, um);
+    spart::accelerations(model, kin, u0dot, umdot);
+  }
+  void tip_jacobian() noexcept {
+    forward_kinematics(model, kin, R0, r0, qm);
+    const auto k = static_cast<std::size_t>(tip_body);
+    spart::jacobian(model, kin, tip_body, Vector3<Scalar>(kin.r[k] + kin.R[k] * tip_offset), J0, Jm);
+  }
+  void inertia() noexcept {
+    forward_kinematics(model, kin, R0, r0, qm);
+    link_inertias(model, kin);
+    generalized_inertia(model, kin, dyn, H);
+  }
+  void convective() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    convective_inertia(model, kin, dyn, C);
+  }
+  void flying_inverse_dynamics() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    inverse_dynamics(model, kin, dyn, u0dot, umdot, wF0, wFm, tau0_out, taum_out);
+  }
+  bool floating_inverse() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    return floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, u0dot_out, taum_out);
+  }
+  bool recursive_forward_dynamics() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    return forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot_out, umdot_out);
+  }
+  bool dense_forward_dynamics() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    return forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_out, umdot_out);
+  }
+};
+
+/// Keeps the inputs opaque and the outputs observed, so the optimizer can neither hoist the
+/// call out of the loop nor drop it.
+template <class W, class Call, class... Out>
+Case::Body timed(std::shared_ptr<W> w, Call call, Out W::*... out) {
+  return [w = std::move(w), call, out...](benchmark::State& state) {
+    W& b = *w;
+    for (auto _ : state) {
+      benchmark::DoNotOptimize(b.qm.data());
+      benchmark::DoNotOptimize(b.um.data());
+      call(b);
+      (benchmark::DoNotOptimize((b.*out).data()), ...);
+      benchmark::ClobberMemory();
+    }
+  };
+}
+
+/// The nine algorithms of `spart bench` on one model (names: docs/performance.md).
+template <class Scalar, int N, int NB>
+void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scalar, N, NB>& model, const State& state) {
+  using W = Workbench<Scalar, N, NB>;
+  auto w = std::make_shared<W>(model, state);
+  const auto add = [&](const char* algo, Case::Body body) {
+    Case c;
+    c.info = info;
+    c.info.algo = algo;
+    c.info.scalar = scalar_name<Scalar>();
+    c.info.path = N == Dynamic ? "dynamic" : "fixed";
+    c.info.library = "spart";
+    c.body = std::move(body);
+    cases.push_back(std::move(c));
+  };
+  add("kinematics", timed(w, [](W& b) { b.kinematics(); }));
+  add("velocities", timed(w, [](W& b) { b.velocities_accelerations(); }));
+  add("jacobian", timed(w, [](W& b) { b.tip_jacobian(); }, &W::Jm));
+  add("H", timed(w, [](W& b) { b.inertia(); }, &W::H));
+  add("C", timed(w, [](W& b) { b.convective(); }, &W::C));
+  add("id", timed(w, [](W& b) { b.flying_inverse_dynamics(); }, &W::taum_out, &W::tau0_out));
+  add("id_floating", timed(w, [](W& b) { benchmark::DoNotOptimize(b.floating_inverse()); }, &W::taum_out));
+  add("fd", timed(w, [](W& b) { benchmark::DoNotOptimize(b.recursive_forward_dynamics()); }, &W::umdot_out));
+  add("fd_hsolve", timed(w, [](W& b) { benchmark::DoNotOptimize(b.dense_forward_dynamics()); }, &W::umdot_out));
+}
+
+}  // namespace spart::bench
