@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Time per call against n for each algorithm, from `spart bench --csv` (docs/performance.md).
+"""Time per call against n for each algorithm, from `spart bench --csv` or `--json` output
+(docs/performance.md).
 
     scripts/plot_bench.py bench.csv docs/images/bench.png
 
@@ -7,6 +8,7 @@ Needs matplotlib (scripts/bench's venv: build/pin-venv/bin/pip install matplotli
 Plots the chain sweep: spart at fixed sizes (double and float) and Pinocchio (double), log-log.
 """
 import csv
+import json
 import sys
 from collections import defaultdict
 
@@ -23,7 +25,8 @@ SERIES = [("spart", "fixed", "double", "-o", "spart double"), ("spart", "fixed",
 def main(source: str, target: str) -> None:
     points = defaultdict(list)
     with open(source, newline="") as f:
-        for row in csv.DictReader(f):
+        rows = json.load(f)["results"] if source.endswith(".json") else list(csv.DictReader(f))
+        for row in rows:
             if not row["model"].startswith("chain"):
                 continue
             key = (row["algo"], row["library"], row["path"], row["scalar"])

@@ -144,10 +144,10 @@ struct Summary {
 
 Summary summarize(const std::vector<Result>& results) {
   Summary s;
-  // fits and crossover over the chain sweep (fixed sizes)
+  // fits and crossover over the chain sweep (spart's fixed sizes; Pinocchio's are run-time sizes)
   std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<int, double>>> sweep;
   for (const Result& r : results)
-    if (r.info.model.rfind("chain", 0) == 0 && r.info.path == "fixed")
+    if (r.info.model.rfind("chain", 0) == 0 && (r.info.path == "fixed" || r.info.library == "pinocchio"))
       sweep[{r.info.algo, r.info.scalar, r.info.library}].emplace_back(r.info.n, r.median_ns);
   for (auto& [key, points] : sweep) {
     std::sort(points.begin(), points.end());
@@ -282,8 +282,13 @@ int run(const Options& options, const std::string& format) {
   for (int round = 0; round < options.rounds; ++round)
     for (const Case& c : cases) {
       auto* b = benchmark::RegisterBenchmark(c.info.name().c_str(), c.body);
-      b->MinTime(options.min_time)->Repetitions(1)->Unit(benchmark::kNanosecond);
-      if (round == 0) b->MinWarmUpTime(std::min(options.min_time, 0.05));
+      b->Repetitions(1)->Unit(benchmark::kNanosecond);
+      if (options.iterations > 0) {
+        b->Iterations(options.iterations);
+      } else {
+        b->MinTime(options.min_time);
+        if (round == 0) b->MinWarmUpTime(std::min(options.min_time, 0.05));
+      }
     }
   Collector collector;
   benchmark::RunSpecifiedBenchmarks(&collector, std::string("."));
@@ -319,6 +324,7 @@ int run(const Options& options, const std::string& format) {
   if (pinocchio_available()) machine["pinocchio"] = pinocchio_version();
   machine["rounds"] = std::to_string(options.rounds);
   machine["min_time_s"] = std::to_string(options.min_time);
+  if (options.iterations > 0) machine["iterations"] = std::to_string(options.iterations);
   const Summary summary = summarize(results);
   if (format == "json") print_json(results, summary, machine);
   else if (format == "csv") print_csv(results);

@@ -136,11 +136,12 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 /// spart and Pinocchio on one state: the same poses, H, C u, inverse and forward dynamics, and
-/// end-effector velocity. Bound: 1e-9 relative (both are exact to ~1e-14 here; the bound only
-/// has to tell a modelling mismatch, which gives O(1) differences, from rounding).
+/// end-effector velocity. Bound: 1e-12 relative. Measured (bound set to 0, every chain and
+/// model of the bench): at most 3.9e-15 (forward dynamics of chain32), 2e-15 for poses; a
+/// modelling mismatch gives differences of order 1.
 void check_agreement(const ModelXd& m, const Converted& c, const State& s, const std::string& name,
                      std::vector<std::string>& errors) {
-  constexpr double bound = 1e-9;
+  constexpr double bound = 1e-12;
   const PinState p = pin_state(m, c, s);
   pin::Data data(c.model);
   const Eigen::MatrixXd T = velocity_map(m, c, s.R0);

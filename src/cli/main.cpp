@@ -278,6 +278,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-4, 60.0))->capture_default_str();
   bench_cmd->add_option("--rounds", bench.rounds, "interleaved rounds (median, min and max over them)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
+  bench_cmd->add_option("--iterations", bench.iterations,
+                         "fixed calls per case and round instead of --min-time (for instruction counts, "
+                         "scripts/bench-counts)")
+      ->check(CLI::Range(1LL, 1000000000LL));
   bench_cmd->add_flag("--json", json, "print one JSON object");
   bench_cmd->add_flag("--csv", bench_csv, "print CSV (one row per case)");
   bench_cmd->add_flag("--no-float", no_float, "double only");

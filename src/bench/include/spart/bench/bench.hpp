@@ -52,6 +52,8 @@ struct Options {
   std::string filter;               ///< ECMAScript regex on CaseInfo::name(); empty = all
   double min_time = 0.05;           ///< seconds per case and round
   int rounds = 5;                   ///< interleaved rounds (each case once per round)
+  long long iterations = 0;         ///< calls per case and round; 0: as many as min_time takes.
+                                    ///< Fixed counts make runs comparable under callgrind.
   bool spart_inertia = false;       ///< load URDFs with SPART's mass-property check
   bool with_float = true;           ///< float beside double
   bool pinocchio = true;            ///< beside Pinocchio, when built with it
