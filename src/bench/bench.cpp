@@ -80,10 +80,17 @@ class Collector : public benchmark::BenchmarkReporter {
     for (const Run& r : reports) {
       if (r.run_type != Run::RT_Iteration) continue;
       const std::string name = r.run_name.function_name;
+#if SPART_BENCHMARK_SKIPPED  // Google Benchmark >= 1.8 renamed error_occurred
+      if (r.skipped) {
+        failures.push_back(name + ": " + r.skip_message);
+        continue;
+      }
+#else
       if (r.error_occurred) {
         failures.push_back(name + ": " + r.error_message);
         continue;
       }
+#endif
       if (r.iterations <= 0) continue;
       runs[name].emplace_back(r.real_accumulated_time * 1e9 / static_cast<double>(r.iterations),
                               static_cast<long long>(r.iterations));
@@ -253,9 +260,12 @@ int run(const Options& options, const std::string& format) {
   }
   for (const std::string& path : options.models)
     add_file_cases(cases, path, options.spart_inertia, options.with_float, errors);
-  if (!options.pinocchio) cases.erase(std::remove_if(cases.begin(), cases.end(), [](const Case& c) {
-                                        return c.info.library == "pinocchio";
-                                      }), cases.end());
+  cases.erase(std::remove_if(cases.begin(), cases.end(),
+                             [&](const Case& c) {
+                               return (!options.pinocchio && c.info.library == "pinocchio") ||
+                                      (!options.with_float && c.info.scalar == "float");
+                             }),
+              cases.end());
   for (const std::string& e : errors) std::fprintf(stderr, "spart bench: %s\n", e.c_str());
   if (!errors.empty()) return 1;
   if (!options.filter.empty()) {
@@ -269,6 +279,17 @@ int run(const Options& options, const std::string& format) {
     cases.erase(std::remove_if(cases.begin(), cases.end(),
                                [&](const Case& c) { return !std::regex_search(c.info.name(), re); }),
                 cases.end());
+  }
+  {
+    std::map<std::string, int> names;
+    for (const Case& c : cases)
+      if (++names[c.info.name()] == 2) {
+        std::fprintf(stderr,
+                     "spart bench: two cases named %s (a --model file with the name of a compiled model? "
+                     "add --no-sweep, or --filter one of them)\n",
+                     c.info.name().c_str());
+        return 2;
+      }
   }
   if (cases.empty()) {
     std::fprintf(stderr, "spart bench: no case matches --filter '%s' (names look like chain7/fd/double/fixed/spart)\n",

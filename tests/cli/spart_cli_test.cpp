@@ -241,8 +241,9 @@ TEST(SpartCli, InfoJsonOfANameThatIsNotUtf8) {
 /// `spart bench` as CI's smoke run: one JSON object in the layout of docs/performance.md, every
 /// algorithm for the compiled chain and for a URDF on the runtime-sized path, sane statistics.
 TEST(SpartBench, JsonSmokeRun) {
-  const ProgramRun r = spart("bench --spart-inertia --filter '^chain1/|^kuka_iiwa/.*/dynamic/' --model '" + urdf_file("kuka_iiwa") +
-                             "' --min-time 0.002 --rounds 3 --json");
+  // (the filter and --no-pinocchio keep the count independent of the compiled set)
+  const ProgramRun r = spart("bench --no-pinocchio --spart-inertia --filter '^chain1/[^/]+/double/|^kuka_iiwa/.*/dynamic/' "
+                             "--model '" + urdf_file("kuka_iiwa") + "' --min-time 0.002 --rounds 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json d = nlohmann::json::parse(r.out);
   ASSERT_TRUE(d.contains("machine") && d.contains("results") && d.contains("fits")) << r.out;
@@ -282,6 +283,14 @@ TEST(SpartBench, CsvAndErrors) {
   EXPECT_EQ(spart("bench --filter '(' --rounds 1").status, 2);
   EXPECT_EQ(spart("bench --json --csv").status, 2);
   EXPECT_EQ(spart("bench --rounds 0").status, 2);
+  // a model file with a compiled model's name: refused, not pooled with it
+  const ProgramRun twice = spart("bench --spart-inertia --model '" + urdf_file("kuka_iiwa") + "' --model '" +
+                                 urdf_file("kuka_iiwa") + "' --no-sweep --rounds 1");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("two cases named kuka_iiwa/"), std::string::npos) << twice.err;
+  const ProgramRun doubles = spart("bench --no-float --filter '^chain1/fd/' --min-time 0.001 --rounds 1 --csv");
+  ASSERT_EQ(doubles.status, 0) << doubles.err;
+  EXPECT_EQ(doubles.out.find(",float,"), std::string::npos) << doubles.out;
   const ProgramRun missing = spart("bench --model /no/such.urdf --no-sweep");
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.err.find("/no/such.urdf"), std::string::npos) << missing.err;
