@@ -18,10 +18,91 @@ Matrix3<typename Derived::Scalar> skew(const Eigen::MatrixBase<Derived>& a) noex
   return m;
 }
 
+namespace detail {
+/// out = a x b, coefficient by coefficient into `out`. Eigen's cross() returns a temporary
+/// built from scalars, which the assignment then reads back two coefficients at a time: a
+/// store-forwarding stall on x86 (about 12 cycles) in every hot loop that does it.
+template <class Out, class DerivedA, class DerivedB>
+void assign_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
+  const auto a0 = a(0), a1 = a(1), a2 = a(2), b0 = b(0), b1 = b(1), b2 = b(2);
+  out.coeffRef(0) = a1 * b2 - a2 * b1;
+  out.coeffRef(1) = a2 * b0 - a0 * b2;
+  out.coeffRef(2) = a0 * b1 - a1 * b0;
+}
+/// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,
+/// whose coefficient-wise results a vectorized dot product would read back two at a time.
+template <class DerivedA, class DerivedB>
+typename DerivedA::Scalar dot6(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
+  return a(0) * b(0) + a(1) * b(1) + a(2) * b(2) + a(3) * b(3) + a(4) * b(4) + a(5) * b(5);
+}
+
+/// out += scale * (a x b), coefficient by coefficient (as assign_cross).
+template <class Out, class DerivedA, class DerivedB, class Scalar>
+void add_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
+               Scalar scale) noexcept {
+  const auto a0 = a(0), a1 = a(1), a2 = a(2), b0 = b(0), b1 = b(1), b2 = b(2);
+  out.coeffRef(0) += scale * (a1 * b2 - a2 * b1);
+  out.coeffRef(1) += scale * (a2 * b0 - a0 * b2);
+  out.coeffRef(2) += scale * (a0 * b1 - a1 * b0);
+}
+}  // namespace detail
+
 /// Rotation matrix (active: child-to-parent components) of `angle` about the unit `axis`.
 template <class Scalar>
 Matrix3<Scalar> axis_angle_rotation(const Vector3<Scalar>& axis, Scalar angle) noexcept {
   return Eigen::AngleAxis<Scalar>(angle, axis).toRotationMatrix();
+}
+
+namespace detail {
+/// Which coordinate axis a unit vector is: 0, 1, 2 for +x, +y, +z, 3, 4, 5 for -x, -y, -z,
+/// -1 for any other direction (exact comparison: only the axes a model states as such).
+template <class Scalar>
+int coordinate_axis(const Vector3<Scalar>& v) noexcept {
+  for (int a = 0; a < 3; ++a) {
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    if (v(i) == Scalar(0) && v(j) == Scalar(0)) {
+      if (v(a) == Scalar(1)) return a;
+      if (v(a) == Scalar(-1)) return a + 3;
+      return -1;
+    }
+  }
+  return -1;
+}
+}  // namespace detail
+
+namespace detail {
+/// out = A * (rotation by c = cos, s = sin about coordinate axis a): e_i -> c e_i + s e_j,
+/// e_j -> c e_j - s e_i with (a, i, j) cyclic; column a stays.
+template <int a, class Scalar>
+void turn_columns(const Matrix3<Scalar>& A, Scalar c, Scalar s, Matrix3<Scalar>& out) noexcept {
+  constexpr int i = (a + 1) % 3, j = (a + 2) % 3;
+  out.col(a) = A.col(a);
+  out.col(i) = c * A.col(i) + s * A.col(j);
+  out.col(j) = c * A.col(j) - s * A.col(i);
+}
+}  // namespace detail
+
+/// out = A * axis_angle_rotation(axis, angle), given c = cos(angle) and s = sin(angle). For a
+/// coordinate axis (a joint about x, y or z of its frame, as in most models; `which` from
+/// detail::coordinate_axis) two columns of A turn and the third stays: 12 multiplications
+/// instead of a rotation matrix and a 3x3 product. Otherwise Rodrigues' formula.
+template <class Scalar>
+void multiply_by_axis_rotation(const Matrix3<Scalar>& A, const Vector3<Scalar>& axis, int which, Scalar c, Scalar s,
+                               Matrix3<Scalar>& out) noexcept {
+  if (which < 0) {
+    // c 1 + s [e x] + (1 - c) e e^T
+    Matrix3<Scalar> rotation = skew(axis) * s;
+    rotation.noalias() += ((Scalar(1) - c) * axis) * axis.transpose();
+    rotation.diagonal().array() += c;
+    out.noalias() = A * rotation;
+    return;
+  }
+  if (which >= 3) s = -s;
+  switch (which % 3) {
+    case 0: detail::turn_columns<0>(A, c, s, out); break;
+    case 1: detail::turn_columns<1>(A, c, s, out); break;
+    default: detail::turn_columns<2>(A, c, s, out); break;
+  }
 }
 
 /// A twist [omega; v_a] given at point a, re-expressed at point b (SPART's B_ba t, Eq. 10):
@@ -30,8 +111,10 @@ template <class Derived, class DerivedD>
 Vector6<typename Derived::Scalar> shift_twist(const Eigen::MatrixBase<Derived>& t,
                                               const Eigen::MatrixBase<DerivedD>& b_minus_a) noexcept {
   Vector6<typename Derived::Scalar> out;
-  out.template head<3>() = t.template head<3>();
-  out.template tail<3>() = t.template tail<3>() + t.template head<3>().cross(b_minus_a);
+  const auto w = t.template head<3>();
+  out.template head<3>() = w;
+  detail::assign_cross(out.template tail<3>(), w, b_minus_a);
+  out.template tail<3>() += t.template tail<3>();
   return out;
 }
 
@@ -41,8 +124,10 @@ template <class Derived, class DerivedD>
 Vector6<typename Derived::Scalar> shift_wrench(const Eigen::MatrixBase<Derived>& w,
                                                const Eigen::MatrixBase<DerivedD>& a_minus_b) noexcept {
   Vector6<typename Derived::Scalar> out;
-  out.template head<3>() = w.template head<3>() + a_minus_b.cross(w.template tail<3>());
-  out.template tail<3>() = w.template tail<3>();
+  const auto f = w.template tail<3>();
+  detail::assign_cross(out.template head<3>(), a_minus_b, f);
+  out.template head<3>() += w.template head<3>();
+  out.template tail<3>() = f;
   return out;
 }
 

@@ -9,6 +9,23 @@
 
 namespace spart {
 
+namespace detail {
+/// The joint frame after the joint's motion: R_joint turned about the axis for a revolute joint
+/// (`which` from coordinate_axis), R_joint itself otherwise.
+template <class Scalar, class DerivedQ>
+void move_joint_frame(const Matrix3<Scalar>& R_joint, const Body<Scalar>& b, int which,
+                      const Eigen::MatrixBase<DerivedQ>& qm, Matrix3<Scalar>& moved) noexcept {
+  if (b.joint == JointType::revolute) {
+    using std::cos;
+    using std::sin;
+    const Scalar q = qm(b.coordinate);
+    multiply_by_axis_rotation(R_joint, b.axis, which, cos(q), sin(q), moved);
+  } else {
+    moved = R_joint;
+  }
+}
+}  // namespace detail
+
 /// Poses of every joint and link for the base pose (R0: base frame -> inertial, r0: base
 /// CoM, inertial) and joint variables qm. Outward pass over the tree, Eq. (2)-(3), (8).
 /// Non-finite inputs propagate as NaN to the outputs; nothing else happens.
@@ -27,24 +44,23 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
     data.R_joint[k].noalias() = data.R[p] * b.R_joint;
     data.r_joint[k].noalias() = data.R[p] * b.p_joint;
     data.r_joint[k] += data.r[p];
-    data.axis[k].noalias() = data.R_joint[k] * b.axis;  // Eq. (8)
-    // Link CoM frame after the joint motion (Eq. 3).
+    const int which = detail::coordinate_axis(b.axis);
+    if (which < 0) data.axis[k].noalias() = data.R_joint[k] * b.axis;  // Eq. (8)
+    else if (which < 3) data.axis[k] = data.R_joint[k].col(which);
+    else data.axis[k] = -data.R_joint[k].col(which - 3);
+    // Link CoM frame after the joint motion (Eq. 3). A CoM frame parallel to the joint frame
+    // (R_com = 1: DH links, most URDF links) needs no product: the moved joint frame is written
+    // straight into R (a copy from a temporary would be read back wider than it was written).
     Vector3<Scalar> offset = b.p_com;
-    switch (b.joint) {
-      case JointType::revolute: {
-        const Matrix3<Scalar> Rq = axis_angle_rotation(b.axis, qm(b.coordinate));
-        const Matrix3<Scalar> RJq = data.R_joint[k] * Rq;
-        data.R[k].noalias() = RJq * b.R_com;
-        data.joint_to_com[k].noalias() = RJq * offset;
-        break;
-      }
-      case JointType::prismatic:
-        offset += b.axis * qm(b.coordinate);
-        [[fallthrough]];
-      case JointType::fixed:
-        data.R[k].noalias() = data.R_joint[k] * b.R_com;
-        data.joint_to_com[k].noalias() = data.R_joint[k] * offset;
-        break;
+    if (b.joint == JointType::prismatic) offset += b.axis * qm(b.coordinate);
+    if (b.R_com == Matrix3<Scalar>::Identity()) {
+      detail::move_joint_frame(data.R_joint[k], b, which, qm, data.R[k]);
+      data.joint_to_com[k].noalias() = data.R[k] * offset;
+    } else {
+      Matrix3<Scalar> moved;
+      detail::move_joint_frame(data.R_joint[k], b, which, qm, moved);
+      data.R[k].noalias() = moved * b.R_com;
+      data.joint_to_com[k].noalias() = moved * offset;
     }
     data.r[k] = data.r_joint[k] + data.joint_to_com[k];
   }

@@ -4,24 +4,35 @@
 
 #include "spart/kinematics/kinematics_data.hpp"
 #include "spart/model/model.hpp"
+#include "spart/spatial.hpp"
 
 namespace spart {
 
-/// Twist-propagation vector p_i of body i's joint (SPART pm(:,i), Eq. 11): the twist of
+/// Twist-propagation vector p_i of body i's joint (SPART pm(:,i), Eq. 11), into p: the twist of
 /// body i per unit joint rate. Revolute [e; e x g], prismatic [0; e], fixed 0.
-template <class Scalar, int N, int NB>
-Vector6<Scalar> joint_twist_vector(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data,
-                                   int i) noexcept {
+template <class Scalar, int N, int NB, class Out>
+void joint_twist_vector_to(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data, int i,
+                           Out&& p) noexcept {
   const auto k = static_cast<std::size_t>(i);
-  Vector6<Scalar> p = Vector6<Scalar>::Zero();
   switch (model.bodies[k].joint) {
     case JointType::revolute:
       p.template head<3>() = data.axis[k];
-      p.template tail<3>() = data.axis[k].cross(data.joint_to_com[k]);
+      detail::assign_cross(p.template tail<3>(), data.axis[k], data.joint_to_com[k]);
       break;
-    case JointType::prismatic: p.template tail<3>() = data.axis[k]; break;
-    case JointType::fixed: break;
+    case JointType::prismatic:
+      p.template head<3>().setZero();
+      p.template tail<3>() = data.axis[k];
+      break;
+    case JointType::fixed: p.setZero(); break;
   }
+}
+
+/// The same, returned.
+template <class Scalar, int N, int NB>
+Vector6<Scalar> joint_twist_vector(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data,
+                                   int i) noexcept {
+  Vector6<Scalar> p;
+  joint_twist_vector_to(model, data, i, p);
   return p;
 }
 
