@@ -18,8 +18,12 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
   const int nb = model.num_bodies();
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    dyn.composite[k] = RigidInertia<Scalar>::at_center_of_mass(model.bodies[k].mass, kin.inertia[k]);
-    dyn.motion[k] = i == 0 ? Vector6<Scalar>::Zero() : joint_twist_vector(model, kin, i);
+    RigidInertia<Scalar>& Y = dyn.composite[k];  // written in place (see body_inertia_about)
+    Y.mass = model.bodies[k].mass;
+    Y.first_moment.setZero();
+    Y.rotational = kin.inertia[k];
+    if (i == 0) dyn.motion[k].setZero();
+    else joint_twist_vector_to(model, kin, i, dyn.motion[k]);
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
@@ -28,16 +32,86 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
   }
 }
 
+namespace detail {
+/// The inertia of body i about the point o (parallel axes: h = m d, I_o = I + m (d.d 1 - d d^T)
+/// with d = r_i - o), written member by member: a 6-vector or an inertia built in a temporary
+/// and copied whole is read back wider than it was written (a store-forwarding stall each).
+template <class Scalar, int N, int NB>
+void body_inertia_about(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin, int i,
+                        const Vector3<Scalar>& o, RigidInertia<Scalar>& Y) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  const Scalar m = model.bodies[k].mass;
+  const Vector3<Scalar> d = kin.r[k] - o;
+  Y.mass = m;
+  Y.first_moment = m * d;
+  Y.rotational = kin.inertia[k] - Y.first_moment * d.transpose() + Matrix3<Scalar>::Identity() * Y.first_moment.dot(d);
+}
+
+/// Body i's joint twist vector with its linear part at the point o: revolute [e; e x (o - r_joint)],
+/// prismatic [0; e], fixed (and the base) 0.
+template <class Scalar, int N, int NB, class Out>
+void joint_motion_about(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin, int i,
+                        const Vector3<Scalar>& o, Out&& s) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  switch (model.bodies[k].joint) {
+    case JointType::revolute:
+      s.template head<3>() = kin.axis[k];
+      assign_cross(s.template tail<3>(), kin.axis[k], o - kin.r_joint[k]);
+      break;
+    case JointType::prismatic:
+      s.template head<3>().setZero();
+      s.template tail<3>() = kin.axis[k];
+      break;
+    case JointType::fixed: s.setZero(); break;
+  }
+}
+}  // namespace detail
+
+/// Composite inertia of every subtree about one point, the base CoM r0, into
+/// dyn.composite_about_base (each body's inertia moved to r0 once, then plain sums inward), and
+/// each joint's twist-propagation vector carried to r0 into dyn.motion_about_base. With one
+/// reference point the entries of H are dot products (Eq. 44 with every B_ij folded in), and no
+/// wrench is shifted body by body. Needs forward_kinematics and link_inertias.
+template <class Scalar, int N, int NB>
+void composite_inertias_about_base(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                   DynamicsData<Scalar, N, NB>& dyn) noexcept {
+  const int nb = model.num_bodies();
+  const Vector3<Scalar>& r0 = kin.r[0];
+  for (int i = 0; i < nb; ++i) {
+    detail::body_inertia_about(model, kin, i, r0, dyn.composite_about_base[static_cast<std::size_t>(i)]);
+    detail::joint_motion_about(model, kin, i, r0, dyn.motion_about_base[static_cast<std::size_t>(i)]);
+  }
+  for (int i = nb - 1; i > 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    dyn.composite_about_base[static_cast<std::size_t>(model.bodies[k].parent)] += dyn.composite_about_base[k];
+  }
+}
+
 /// The base block of H, P0^T M P0 with P0 = diag(R0, 1), for an inertia M about the base CoM
-/// (H0 of Eq. 44 when M is the whole system's composite inertia M~_0).
+/// (H0 of Eq. 44 when M is the whole system's composite inertia M~_0), into H0 (6x6).
+template <class Scalar, class Out>
+void base_inertia_to(const Matrix3<Scalar>& R0, const RigidInertia<Scalar>& M, Out&& H0) noexcept {
+  // R0^T I R0, each entry once and mirrored (symmetric to the last bit)
+  const Matrix3<Scalar> IR0 = M.rotational * R0;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r <= c; ++r)
+      H0(r, c) = H0(c, r) = R0(0, r) * IR0(0, c) + R0(1, r) * IR0(1, c) + R0(2, r) * IR0(2, c);
+  // R0^T [h x]: entry (r, c) = R0.col(r) . (h x e_c); and its transpose below
+  const Scalar h0 = M.first_moment(0), h1 = M.first_moment(1), h2 = M.first_moment(2);
+  for (int r = 0; r < 3; ++r) {
+    H0(3, r) = H0(r, 3) = R0(1, r) * h2 - R0(2, r) * h1;
+    H0(4, r) = H0(r, 4) = R0(2, r) * h0 - R0(0, r) * h2;
+    H0(5, r) = H0(r, 5) = R0(0, r) * h1 - R0(1, r) * h0;
+  }
+  for (int c = 3; c < 6; ++c)
+    for (int r = 3; r < 6; ++r) H0(r, c) = r == c ? M.mass : Scalar(0);
+}
+
+/// The same, returned.
 template <class Scalar>
 Matrix6<Scalar> base_inertia(const Matrix3<Scalar>& R0, const RigidInertia<Scalar>& M) noexcept {
   Matrix6<Scalar> H0;
-  const Matrix3<Scalar> A = R0.transpose() * M.rotational * R0;
-  H0.template topLeftCorner<3, 3>() = (A + A.transpose()) / Scalar(2);  // symmetric to the last bit
-  H0.template topRightCorner<3, 3>().noalias() = R0.transpose() * skew(M.first_moment);
-  H0.template bottomLeftCorner<3, 3>() = H0.template topRightCorner<3, 3>().transpose();
-  H0.template bottomRightCorner<3, 3>() = Matrix3<Scalar>::Identity() * M.mass;
+  base_inertia_to(R0, M, H0);
   return H0;
 }
 

@@ -26,6 +26,14 @@ struct RigidInertia {
     return r;
   }
 
+  /// The sum of two inertias about the same point.
+  RigidInertia& operator+=(const RigidInertia& other) noexcept {
+    mass += other.mass;
+    first_moment += other.first_moment;
+    rotational += other.rotational;
+    return *this;
+  }
+
   /// Adds `other`, given about the point o + offset, to this inertia about o (SPART's
   /// B^T M B of MCB, done on the ten numbers): with d = offset and h' = h + m d,
   /// I_o = I_(o+d) - d h^T - h' d^T + (h.d + h'.d) 1.
@@ -43,24 +51,43 @@ struct RigidInertia {
   /// M t for a twist t = [omega; v_o]: the momentum, or the wrench of an acceleration.
   template <class Derived>
   Vector6<Scalar> apply(const Eigen::MatrixBase<Derived>& t) const noexcept {
-    const auto w = t.template head<3>();
-    const auto v = t.template tail<3>();
     Vector6<Scalar> out;
-    out.template head<3>().noalias() = rotational * w;
-    out.template head<3>() += first_moment.cross(v);
-    out.template tail<3>() = mass * v - first_moment.cross(w);
+    apply_to(t, out);
     return out;
+  }
+
+  /// out = M t, written coefficient by coefficient (no temporaries read back wider than they
+  /// were written: see detail::assign_cross).
+  template <class Derived, class Out>
+  void apply_to(const Eigen::MatrixBase<Derived>& t, Out&& out) const noexcept {
+    const Scalar w0 = t(0), w1 = t(1), w2 = t(2), v0 = t(3), v1 = t(4), v2 = t(5);
+    const Scalar h0 = first_moment(0), h1 = first_moment(1), h2 = first_moment(2);
+    const Matrix3<Scalar>& I = rotational;
+    out.coeffRef(0) = I(0, 0) * w0 + I(0, 1) * w1 + I(0, 2) * w2 + (h1 * v2 - h2 * v1);
+    out.coeffRef(1) = I(1, 0) * w0 + I(1, 1) * w1 + I(1, 2) * w2 + (h2 * v0 - h0 * v2);
+    out.coeffRef(2) = I(2, 0) * w0 + I(2, 1) * w1 + I(2, 2) * w2 + (h0 * v1 - h1 * v0);
+    out.coeffRef(3) = mass * v0 - (h1 * w2 - h2 * w1);
+    out.coeffRef(4) = mass * v1 - (h2 * w0 - h0 * w2);
+    out.coeffRef(5) = mass * v2 - (h0 * w1 - h1 * w0);
   }
 
   /// The 6x6 matrix (SPART's M0_tilde, Mm_tilde for a composite).
   Matrix6<Scalar> matrix() const noexcept {
     Matrix6<Scalar> M;
-    const Matrix3<Scalar> H = skew(first_moment);
-    M.template topLeftCorner<3, 3>() = rotational;
-    M.template topRightCorner<3, 3>() = H;
-    M.template bottomLeftCorner<3, 3>() = -H;
-    M.template bottomRightCorner<3, 3>() = Matrix3<Scalar>::Identity() * mass;
+    matrix_to(M);
     return M;
+  }
+
+  /// The same, written into M: [I_o, [h x]; -[h x], m 1].
+  template <class Out>
+  void matrix_to(Out&& M) const noexcept {
+    const Scalar h0 = first_moment(0), h1 = first_moment(1), h2 = first_moment(2);
+    M.template topLeftCorner<3, 3>() = rotational;
+    M.template bottomRightCorner<3, 3>() = Matrix3<Scalar>::Identity() * mass;
+    M(0, 3) = Scalar(0), M(0, 4) = -h2, M(0, 5) = h1;
+    M(1, 3) = h2, M(1, 4) = Scalar(0), M(1, 5) = -h0;
+    M(2, 3) = -h1, M(2, 4) = h0, M(2, 5) = Scalar(0);
+    M.template bottomLeftCorner<3, 3>() = -M.template topRightCorner<3, 3>();
   }
 };
 
@@ -69,20 +96,13 @@ struct RigidInertia {
 /// 3x3 blocks [A Y; Y^T D] with cross products; B is never formed.
 template <class Scalar>
 void add_shifted_inertia(const Matrix6<Scalar>& X, const Vector3<Scalar>& o_minus_c, Matrix6<Scalar>& out) noexcept {
-  const Vector3<Scalar>& s = o_minus_c;
+  const Matrix3<Scalar> S = skew(o_minus_c);
   const auto A = X.template topLeftCorner<3, 3>();
   const auto Y = X.template topRightCorner<3, 3>();
   const auto D = X.template bottomRightCorner<3, 3>();
-  // Y' = Y + S^T D = Y - S D (S = [s x]; columns s x D_j)
-  Matrix3<Scalar> Yn;
-  for (int j = 0; j < 3; ++j) Yn.col(j) = Y.col(j) - s.cross(D.col(j));
-  // A' = A + Y S + (Y S)^T + S^T D S = A + Y' S + (Y S)^T; rows of X S are (x_r x s)^T
-  Matrix3<Scalar> YS, YnS;
-  for (int r = 0; r < 3; ++r) {
-    YS.row(r) = Y.row(r).transpose().cross(s).transpose();
-    YnS.row(r) = Yn.row(r).transpose().cross(s).transpose();
-  }
-  out.template topLeftCorner<3, 3>() += A + YnS + YS.transpose();
+  // B^T X B = [A + Y' S - S Y^T, Y'; Y'^T, D] with Y' = Y - S D (S^T = -S)
+  const Matrix3<Scalar> Yn = Y - S * D;
+  out.template topLeftCorner<3, 3>() += A + Yn * S - S * Y.transpose();
   out.template topRightCorner<3, 3>() += Yn;
   out.template bottomLeftCorner<3, 3>() += Yn.transpose();
   out.template bottomRightCorner<3, 3>() += D;

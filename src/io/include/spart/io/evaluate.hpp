@@ -120,6 +120,7 @@ Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   Eigen::Matrix<Scalar, N, N> Hm = Eigen::Matrix<Scalar, N, N>::Constant(nq, nq, nan), Cm = Hm;
   JointSpaceMatrix<Scalar, N> H = JointSpaceMatrix<Scalar, N>::Constant(6 + nq, 6 + nq, nan), C = H;
   generalized_inertia(model, kin, dyn, H0, H0m, Hm);
+  composite_inertias(model, kin, dyn);
   put("M0_tilde", dyn.composite[0].matrix());
   for (int i = 1; i <= n; ++i)
     o.stacks["Mm_tilde"].push_back(dyn.composite[static_cast<std::size_t>(i)].matrix().template cast<double>());
