@@ -20,10 +20,10 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
     dyn.relative_momentum[k].setZero();
     dyn.velocity_moment[k].setZero();
     const Vector3<Scalar> w = kin.twist[k].template head<3>();
-    for (int c = 0; c < 3; ++c) dyn.spin_inertia[k].col(c) = w.cross(kin.inertia[k].col(c));  // [w x] I
+    for (int c = 0; c < 3; ++c) assign_cross(dyn.spin_inertia[k].col(c), w, kin.inertia[k].col(c));  // [w x] I
     // Omega_i p_i
-    dyn.motion_rate[k].template head<3>() = w.cross(dyn.motion[k].template head<3>());
-    dyn.motion_rate[k].template tail<3>() = w.cross(dyn.motion[k].template tail<3>());
+    assign_cross(dyn.motion_rate[k].template head<3>(), w, dyn.motion[k].template head<3>());
+    assign_cross(dyn.motion_rate[k].template tail<3>(), w, dyn.motion[k].template tail<3>());
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
@@ -125,7 +125,7 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
       const auto ki = static_cast<std::size_t>(i);
       const int s = model.bodies[ki].parent;
       const auto ks = static_cast<std::size_t>(s);
-      W = shift_wrench(W, kin.r[ki] - kin.r[ks]);
+      detail::add_cross(W.template head<3>(), kin.r[ki] - kin.r[ks], W.template tail<3>(), Scalar(1));  // shift_wrench, in place
       if (s == 0) {
         C0m.col(ck).template head<3>().noalias() = R0.transpose() * W.template head<3>();
         C0m.col(ck).template tail<3>() = W.template tail<3>();

@@ -3,8 +3,7 @@
 #pragma once
 
 #include "spart/dynamics/composite_inertia.hpp"
-
-#include <Eigen/Cholesky>
+#include "spart/dynamics/solve_6x6.hpp"
 
 namespace spart {
 
@@ -68,7 +67,7 @@ void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
 /// Floating base (tau0 = 0, SPART's Floating_ID): the base acceleration u0dot and the joint
 /// forces taum that give the joint accelerations umdot under the wrenches wF0, wFm.
 /// Inverse dynamics is affine in u0dot, so one pass with u0dot = 0 gives the base force b0;
-/// then H0 u0dot = -b0 (H0 = P0^T M~_0 P0, 6x6 Cholesky) and taum += H0m^T u0dot, where
+/// then H0 u0dot = -b0 (H0 = P0^T M~_0 P0, 6x6 L D L^T) and taum += H0m^T u0dot, where
 /// H0m^T u0dot is p_j^T M~_j (the base acceleration carried rigidly to body j). O(n).
 /// Writes the resulting twist rates into kin.twist_rate and composite inertias into dyn.
 /// Returns false (outputs then unreliable) when H0 is not positive definite or the result is
@@ -85,8 +84,8 @@ bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, b0, taum);
   composite_inertias(model, kin, dyn);
   const Matrix3<Scalar>& R0 = kin.R[0];
-  const Eigen::LLT<Matrix6<Scalar>> llt(base_inertia(R0, dyn.composite[0]));
-  const Vector6<Scalar> x = llt.solve(-b0);
+  Vector6<Scalar> x;
+  const bool positive = detail::solve_positive_definite_6x6(base_inertia(R0, dyn.composite[0]), Vector6<Scalar>(-b0), x);
   u0dot = x;
   // the base acceleration P0 u0dot, carried rigidly to each body
   Vector6<Scalar> t0dot;
@@ -99,7 +98,7 @@ bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData
     const int c = model.bodies[k].coordinate;
     if (i > 0 && c >= 0) taum(c) += dyn.motion[k].dot(dyn.composite[k].apply(a));
   }
-  return llt.info() == Eigen::Success && x.allFinite();
+  return positive && x.allFinite();
 }
 
 }  // namespace spart
