@@ -41,7 +41,7 @@ if(SPART_TEST_FLOAT)
   spart_test_group(float kinematics/float_test.cpp dynamics/float_test.cpp)
 endif()
 spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.cpp
-  dynamics/singular_test.cpp)
+  dynamics/singular_test.cpp dynamics/solve_6x6_test.cpp)
 spart_test_group(control control/controllers_test.cpp control/dynamic_controllers_test.cpp
   simulation/rk4_test.cpp dynamics/conservation_test.cpp)
 spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp

@@ -5,7 +5,9 @@
 #include "spart/attitude.hpp"
 #include "spart/spatial.hpp"
 
+#include <cmath>
 #include <random>
+#include <vector>
 
 namespace spart {
 namespace {
@@ -49,6 +51,38 @@ TEST(Attitude, RoundTrips) {
     SPART_EXPECT_NEAR_REL(to_eigen(q).toRotationMatrix(), C.transpose(), 1e-14, "to_eigen");
     SPART_EXPECT_NEAR_REL(from_eigen(to_eigen(q)), q, 0.0, "from_eigen");
   }
+}
+
+TEST(Spatial, AxisRotationOfAFrameMatchesTheRotationMatrixProduct) {
+  // forward_kinematics turns the joint frame A by multiply_by_axis_rotation: for the six signed
+  // coordinate axes two columns turn (no rotation matrix), for any other axis Rodrigues'
+  // formula; both equal A * axis_angle_rotation(axis, q). Every entry on either side is a sum of
+  // three products of numbers of size <= 1 after the rotation's own roundings: at most about six
+  // roundings of 1.1e-16 apart, so 1e-15; a wrong column or sign is off by O(1).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Matrix3d A = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> axes;
+  for (int a = 0; a < 3; ++a) {
+    axes.push_back(Eigen::Vector3d::Unit(a));
+    axes.push_back(-Eigen::Vector3d::Unit(a));
+  }
+  axes.push_back(Eigen::Vector3d(1, -2, 0.5).normalized());
+  axes.push_back(Eigen::Vector3d(0, 1, 1).normalized());  // two nonzero entries: not a coordinate axis
+  for (const Eigen::Vector3d& e : axes) {
+    const int which = detail::coordinate_axis(e);
+    const bool coordinate = (e.array() == 0.0).count() == 2;
+    EXPECT_EQ(which >= 0, coordinate) << e.transpose();
+    if (coordinate) EXPECT_EQ(e((which % 3)), which < 3 ? 1.0 : -1.0) << e.transpose();
+    for (int trial = 0; trial < 5; ++trial) {
+      const double q = 4.0 * u(rng);
+      Eigen::Matrix3d out;
+      multiply_by_axis_rotation(A, e, which, std::cos(q), std::sin(q), out);
+      const Eigen::Matrix3d expected = A * axis_angle_rotation(e, q);
+      EXPECT_LE((out - expected).cwiseAbs().maxCoeff(), 1e-15) << e.transpose() << " q " << q;
+    }
+  }
+  EXPECT_EQ(detail::coordinate_axis(Eigen::Vector3d(0, 0, 0.5)), -1);  // not unit: general path
 }
 
 TEST(Attitude, EulerAxisIsThePassiveAxisAngle) {
