@@ -31,11 +31,13 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
     const Vector3<Scalar> d = kin.r[k] - kin.r[p];
     const Vector3<Scalar> nu = kin.twist[k].template tail<3>() - kin.twist[p].template tail<3>();
     const RigidInertia<Scalar>& c = dyn.composite[k];
-    // shift the child's sums from (r_k, v_k) to (r_p, v_p)
-    dyn.velocity_moment[p] += dyn.velocity_moment[k];
-    dyn.velocity_moment[p].noalias() += dyn.relative_momentum[k] * d.transpose();
-    dyn.velocity_moment[p].noalias() += nu * (c.first_moment + c.mass * d).transpose();
-    dyn.relative_momentum[p] += dyn.relative_momentum[k] + c.mass * nu;
+    // shift the child's sums from (r_k, v_k) to (r_p, v_p), each entry written once
+    const Vector3<Scalar> h = c.first_moment + c.mass * d;
+    const Vector3<Scalar>& l = dyn.relative_momentum[k];
+    for (int col = 0; col < 3; ++col)
+      for (int row = 0; row < 3; ++row)
+        dyn.velocity_moment[p](row, col) += dyn.velocity_moment[k](row, col) + l(row) * d(col) + nu(row) * h(col);
+    dyn.relative_momentum[p] += l + c.mass * nu;
     dyn.spin_inertia[p] += dyn.spin_inertia[k];
   }
 }
@@ -57,10 +59,11 @@ Vector6<Scalar> convective_wrench(const RigidInertia<Scalar>& M, const Matrix3<S
                                   const Vector3<Scalar>& a, const Vector3<Scalar>& b,
                                   const Vector3<Scalar>& c) noexcept {
   Vector6<Scalar> w;
-  w.template head<3>().noalias() = M.rotational * a;
-  w.template head<3>().noalias() += Q * c;
-  w.template head<3>() += M.first_moment.cross(b);
-  w.template tail<3>() = M.mass * b + a.cross(M.first_moment) + c.cross(l);
+  w.template head<3>().noalias() = M.rotational * a + Q * c;
+  add_cross(w.template head<3>(), M.first_moment, b, Scalar(1));
+  w.template tail<3>() = M.mass * b;
+  add_cross(w.template tail<3>(), a, M.first_moment, Scalar(1));
+  add_cross(w.template tail<3>(), c, l, Scalar(1));
   return w;
 }
 

@@ -103,7 +103,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
       dyn.wrench[p].noalias() += X * c;
       dyn.wrench[p] += U * ((u - U.dot(c)) / D);
       dyn.articulated[p] += X;
-      dyn.articulated[p].noalias() -= (U / D) * U.transpose();
+      dyn.articulated[p].noalias() -= (U * (Scalar(1) / D)) * U.transpose();
     } else {
       dyn.wrench[p] += dyn.wrench[k];
       dyn.articulated[p] += X;

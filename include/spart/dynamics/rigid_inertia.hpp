@@ -40,10 +40,11 @@ struct RigidInertia {
   void add_shifted(const RigidInertia& other, const Vector3<Scalar>& offset) noexcept {
     const Vector3<Scalar> h_new = other.first_moment + other.mass * offset;
     const Scalar trace_term = other.first_moment.dot(offset) + h_new.dot(offset);
-    rotational += other.rotational;
-    rotational.noalias() -= offset * other.first_moment.transpose();
-    rotational.noalias() -= h_new * offset.transpose();
-    rotational.diagonal().array() += trace_term;
+    // entry by entry, each written once (no read-modify-write passes over the 3x3)
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+        rotational(r, c) += other.rotational(r, c) - offset(r) * other.first_moment(c) - h_new(r) * offset(c) +
+                            (r == c ? trace_term : Scalar(0));
     first_moment += h_new;
     mass += other.mass;
   }
