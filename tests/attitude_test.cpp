@@ -73,7 +73,9 @@ TEST(Spatial, AxisRotationOfAFrameMatchesTheRotationMatrixProduct) {
     const int which = detail::coordinate_axis(e);
     const bool coordinate = (e.array() == 0.0).count() == 2;
     EXPECT_EQ(which >= 0, coordinate) << e.transpose();
-    if (coordinate) EXPECT_EQ(e((which % 3)), which < 3 ? 1.0 : -1.0) << e.transpose();
+    if (coordinate) {
+      EXPECT_EQ(e(which % 3), which < 3 ? 1.0 : -1.0) << e.transpose();
+    }
     for (int trial = 0; trial < 5; ++trial) {
       const double q = 4.0 * u(rng);
       Eigen::Matrix3d out;
