@@ -35,8 +35,10 @@ function(spart_image target)
   target_compile_definitions(${target} PRIVATE NDEBUG EIGEN_NO_IO)
   # -fno-math-errno: sqrt without errno (newlib's reentrancy data stays out); -Wstack-usage: any
   # frame over 8 kB or of unbounded size (alloca, variable-length arrays) is an error.
+  # -Wno-psabi: GCC's notes that passing some Eigen objects by value changed ABI in GCC 7.1 concern
+  # linking with code from older compilers; an image is built by one compiler.
   target_compile_options(${target} PRIVATE -O2 -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-    -Wstack-usage=8192 -Werror=stack-usage=8192)
+    -Wstack-usage=8192 -Werror=stack-usage=8192 -Wno-psabi)
   if(SPART_ARM_SCALAR STREQUAL "float")
     target_compile_definitions(${target} PRIVATE SPART_EMBEDDED_FLOAT)
     target_compile_options(${target} PRIVATE -Wdouble-promotion)

@@ -32,20 +32,17 @@ struct DynamicsData {
   /// Its time derivative, Omega_i p_i (the axis turns with the link).
   Array<Vector6<Scalar>, NBodies> motion_rate{};
   /// Inverse dynamics: wrench the body's joint transmits (about its CoM). Forward dynamics:
-  /// articulated bias wrench (about r0).
+  /// articulated bias wrench.
   Array<Vector6<Scalar>, NBodies> wrench{};
-  /// Forward dynamics: articulated-body inertia about r0 (6x6 symmetric).
+  /// Forward dynamics: articulated-body inertia about each CoM (6x6 symmetric).
   Array<Matrix6<Scalar>, NBodies> articulated{};
-  /// Forward dynamics: articulated inertia times the joint's motion s_i about r0, and the pivot s_i^T (that).
+  /// Forward dynamics: articulated inertia times p_i, and the pivot p_i^T (that).
   Array<Vector6<Scalar>, NBodies> articulated_motion{};
   Array<Scalar, NBodies> pivot{};
   /// Forward dynamics: tau_i - p_i^T eta_i, the joint force left after the subtree's bias.
   Array<Scalar, NBodies> articulated_force{};
-  /// Forward dynamics: velocity-product part of each body's spatial acceleration about r0,
-  /// (V_i x s_i) qdot_i, and the spatial acceleration itself (d/dt of the velocity of the
-  /// body's point at r0, held fixed in space).
+  /// Forward dynamics: velocity-product part of each twist rate (B_dot t_parent + Omega p qdot).
   Array<Vector6<Scalar>, NBodies> bias_acceleration{};
-  Array<Vector6<Scalar>, NBodies> acceleration_about_base{};
   /// Convective inertia: over each subtree, sum m_j (v_j - v_i), sum m_j (v_j - v_i)(r_j - r_i)^T
   /// and sum [omega_j x] I_j (i: the subtree's root body).
   Array<Vector3<Scalar>, NBodies> relative_momentum{};
@@ -71,7 +68,6 @@ struct DynamicsData {
     detail::resize_if_dynamic<Scalar, NBodies>(pivot, num_bodies);
     detail::resize_if_dynamic<Scalar, NBodies>(articulated_force, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(bias_acceleration, num_bodies);
-    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(acceleration_about_base, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(relative_momentum, num_bodies);
     detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(velocity_moment, num_bodies);
     detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(spin_inertia, num_bodies);
@@ -82,7 +78,6 @@ struct DynamicsData {
       motion_about_base[k].setZero();
       motion[k].setZero(); motion_rate[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
       articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
-      acceleration_about_base[k].setZero();
       relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
     }
   }

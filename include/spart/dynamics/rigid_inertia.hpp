@@ -1,6 +1,6 @@
 // spart/dynamics/rigid_inertia.hpp - the inertia of a rigid body or of a composite of
 // rigidly joined bodies, kept as its ten numbers (mass, first moment, rotational inertia)
-// rather than as a 6x6 matrix.
+// rather than as a 6x6 matrix, and the shift of a 6x6 articulated inertia to another point.
 #pragma once
 
 #include "spart/config.hpp"
@@ -91,5 +91,29 @@ struct RigidInertia {
     M.template bottomLeftCorner<3, 3>() = -M.template topRightCorner<3, 3>();
   }
 };
+
+/// B^T X B for a symmetric 6x6 inertia X given about point c and B the rigid shift of twists
+/// from point o to c (B = [1 0; [s x] 1], s = o - c): X re-expressed about o. Works on the
+/// 3x3 blocks [A Y; Y^T D] with cross products; B is never formed.
+template <class Scalar>
+void add_shifted_inertia(const Matrix6<Scalar>& X, const Vector3<Scalar>& o_minus_c, Matrix6<Scalar>& out) noexcept {
+  const Vector3<Scalar>& s = o_minus_c;
+  const auto A = X.template topLeftCorner<3, 3>();
+  const auto Y = X.template topRightCorner<3, 3>();
+  const auto D = X.template bottomRightCorner<3, 3>();
+  // Y' = Y + S^T D = Y - S D (S = [s x]; columns s x D_j)
+  Matrix3<Scalar> Yn;
+  for (int j = 0; j < 3; ++j) Yn.col(j) = Y.col(j) - s.cross(D.col(j));
+  // A' = A + Y S + (Y S)^T + S^T D S = A + Y' S + (Y S)^T; rows of X S are (x_r x s)^T
+  Matrix3<Scalar> YS, YnS;
+  for (int r = 0; r < 3; ++r) {
+    YS.row(r) = Y.row(r).transpose().cross(s).transpose();
+    YnS.row(r) = Yn.row(r).transpose().cross(s).transpose();
+  }
+  out.template topLeftCorner<3, 3>() += A + YnS + YS.transpose();
+  out.template topRightCorner<3, 3>() += Yn;
+  out.template bottomLeftCorner<3, 3>() += Yn.transpose();
+  out.template bottomRightCorner<3, 3>() += D;
+}
 
 }  // namespace spart
