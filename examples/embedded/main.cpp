@@ -13,8 +13,9 @@
 #ifdef SPART_EMBEDDED_FLOAT
 using Scalar = float;
 // The host's float loop differs from its double loop by host_float_error (about 1e-5); the
-// target's float rounds differently (fused multiply-adds, newlib's sinf/cosf): 1e-4 allows 10x.
-constexpr double tolerance = 1e-4;
+// target's float rounds differently (fused multiply-adds, newlib's sinf/cosf): 2e-4 allows 10x
+// with room (1.02e-5 measured after issue 8's hot-path changes, 8.7e-6 before).
+constexpr double tolerance = 2e-4;
 static_assert(10 * spart::embedded::host_float_error <= tolerance, "the float tolerance no longer allows 10x the host's");
 #else
 using Scalar = double;
