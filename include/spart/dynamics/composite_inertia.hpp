@@ -18,7 +18,7 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
   const int nb = model.num_bodies();
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    RigidInertia<Scalar>& Y = dyn.composite[k];  // written in place (see body_inertia_about)
+    RigidInertia<Scalar>& Y = dyn.composite[k];  // written in place (see detail::assign_cross)
     Y.mass = model.bodies[k].mass;
     Y.first_moment.setZero();
     Y.rotational = kin.inertia[k];
@@ -29,61 +29,6 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
     const auto k = static_cast<std::size_t>(i);
     const auto p = static_cast<std::size_t>(model.bodies[k].parent);
     dyn.composite[p].add_shifted(dyn.composite[k], kin.r[k] - kin.r[p]);
-  }
-}
-
-namespace detail {
-/// The inertia of body i about the point o (parallel axes: h = m d, I_o = I + m (d.d 1 - d d^T)
-/// with d = r_i - o), written member by member: a 6-vector or an inertia built in a temporary
-/// and copied whole is read back wider than it was written (a store-forwarding stall each).
-template <class Scalar, int N, int NB>
-void body_inertia_about(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin, int i,
-                        const Vector3<Scalar>& o, RigidInertia<Scalar>& Y) noexcept {
-  const auto k = static_cast<std::size_t>(i);
-  const Scalar m = model.bodies[k].mass;
-  const Vector3<Scalar> d = kin.r[k] - o;
-  Y.mass = m;
-  Y.first_moment = m * d;
-  Y.rotational = kin.inertia[k] - Y.first_moment * d.transpose() + Matrix3<Scalar>::Identity() * Y.first_moment.dot(d);
-}
-
-/// Body i's joint twist vector with its linear part at the point o: revolute [e; e x (o - r_joint)],
-/// prismatic [0; e], fixed (and the base) 0.
-template <class Scalar, int N, int NB, class Out>
-void joint_motion_about(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin, int i,
-                        const Vector3<Scalar>& o, Out&& s) noexcept {
-  const auto k = static_cast<std::size_t>(i);
-  switch (model.bodies[k].joint) {
-    case JointType::revolute:
-      s.template head<3>() = kin.axis[k];
-      assign_cross(s.template tail<3>(), kin.axis[k], o - kin.r_joint[k]);
-      break;
-    case JointType::prismatic:
-      s.template head<3>().setZero();
-      s.template tail<3>() = kin.axis[k];
-      break;
-    case JointType::fixed: s.setZero(); break;
-  }
-}
-}  // namespace detail
-
-/// Composite inertia of every subtree about one point, the base CoM r0, into
-/// dyn.composite_about_base (each body's inertia moved to r0 once, then plain sums inward), and
-/// each joint's twist-propagation vector carried to r0 into dyn.motion_about_base. With one
-/// reference point the entries of H are dot products (Eq. 44 with every B_ij folded in), and no
-/// wrench is shifted body by body. Needs forward_kinematics and link_inertias.
-template <class Scalar, int N, int NB>
-void composite_inertias_about_base(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                                   DynamicsData<Scalar, N, NB>& dyn) noexcept {
-  const int nb = model.num_bodies();
-  const Vector3<Scalar>& r0 = kin.r[0];
-  for (int i = 0; i < nb; ++i) {
-    detail::body_inertia_about(model, kin, i, r0, dyn.composite_about_base[static_cast<std::size_t>(i)]);
-    detail::joint_motion_about(model, kin, i, r0, dyn.motion_about_base[static_cast<std::size_t>(i)]);
-  }
-  for (int i = nb - 1; i > 0; --i) {
-    const auto k = static_cast<std::size_t>(i);
-    dyn.composite_about_base[static_cast<std::size_t>(model.bodies[k].parent)] += dyn.composite_about_base[k];
   }
 }
 

@@ -25,10 +25,6 @@ struct DynamicsData {
   Array<RigidInertia<Scalar>, NBodies> composite{};
   /// Twist-propagation vector p_i of each body's joint [pm] (zero for fixed joints and the base).
   Array<Vector6<Scalar>, NBodies> motion{};
-  /// H's recursion: the composite inertia of each subtree about the base CoM r0 (one point for
-  /// every body, so that no wrench is shifted body by body) and each joint's p_i carried to r0.
-  Array<RigidInertia<Scalar>, NBodies> composite_about_base{};
-  Array<Vector6<Scalar>, NBodies> motion_about_base{};
   /// Its time derivative, Omega_i p_i (the axis turns with the link).
   Array<Vector6<Scalar>, NBodies> motion_rate{};
   /// Inverse dynamics: wrench the body's joint transmits (about its CoM). Forward dynamics:
@@ -59,8 +55,6 @@ struct DynamicsData {
   void resize(int num_bodies) {
     detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
-    detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite_about_base, num_bodies);
-    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_about_base, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(wrench, num_bodies);
     detail::resize_if_dynamic<Matrix6<Scalar>, NBodies>(articulated, num_bodies);
@@ -74,8 +68,6 @@ struct DynamicsData {
     for (int i = 0; i < num_bodies; ++i) {
       const auto k = static_cast<std::size_t>(i);
       composite[k] = RigidInertia<Scalar>{};
-      composite_about_base[k] = RigidInertia<Scalar>{};
-      motion_about_base[k].setZero();
       motion[k].setZero(); motion_rate[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
       articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
       relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
