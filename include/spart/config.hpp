@@ -8,6 +8,11 @@
 #include <type_traits>
 #include <vector>
 
+/// Forces inlining of the few-flop helpers of the hot loops (cross products, 6-vector dots,
+/// inertia times twist): called out of line, their results go through memory and come back
+/// wider than they were written (a store-forwarding stall, see detail::assign_cross).
+#define SPART_ALWAYS_INLINE EIGEN_ALWAYS_INLINE
+
 namespace spart {
 
 /// Size tag: the number is known only at run time (host tools that load any model).

@@ -23,7 +23,7 @@ namespace detail {
 /// built from scalars, which the assignment then reads back two coefficients at a time: a
 /// store-forwarding stall on x86 (about 12 cycles) in every hot loop that does it.
 template <class Out, class DerivedA, class DerivedB>
-void assign_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
+SPART_ALWAYS_INLINE void assign_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
   const auto a0 = a(0), a1 = a(1), a2 = a(2), b0 = b(0), b1 = b(1), b2 = b(2);
   out.coeffRef(0) = a1 * b2 - a2 * b1;
   out.coeffRef(1) = a2 * b0 - a0 * b2;
@@ -32,13 +32,13 @@ void assign_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::
 /// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,
 /// whose coefficient-wise results a vectorized dot product would read back two at a time.
 template <class DerivedA, class DerivedB>
-typename DerivedA::Scalar dot6(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
+SPART_ALWAYS_INLINE typename DerivedA::Scalar dot6(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b) noexcept {
   return a(0) * b(0) + a(1) * b(1) + a(2) * b(2) + a(3) * b(3) + a(4) * b(4) + a(5) * b(5);
 }
 
 /// out += scale * (a x b), coefficient by coefficient (as assign_cross).
 template <class Out, class DerivedA, class DerivedB, class Scalar>
-void add_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
+SPART_ALWAYS_INLINE void add_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
                Scalar scale) noexcept {
   const auto a0 = a(0), a1 = a(1), a2 = a(2), b0 = b(0), b1 = b(1), b2 = b(2);
   out.coeffRef(0) += scale * (a1 * b2 - a2 * b1);
@@ -108,26 +108,28 @@ void multiply_by_axis_rotation(const Matrix3<Scalar>& A, const Vector3<Scalar>& 
 /// A twist [omega; v_a] given at point a, re-expressed at point b (SPART's B_ba t, Eq. 10):
 /// the angular velocity stays, the linear one gains omega x (b - a). `b_minus_a` = b - a.
 template <class Derived, class DerivedD>
-Vector6<typename Derived::Scalar> shift_twist(const Eigen::MatrixBase<Derived>& t,
-                                              const Eigen::MatrixBase<DerivedD>& b_minus_a) noexcept {
-  Vector6<typename Derived::Scalar> out;
-  const auto w = t.template head<3>();
-  out.template head<3>() = w;
-  detail::assign_cross(out.template tail<3>(), w, b_minus_a);
-  out.template tail<3>() += t.template tail<3>();
+SPART_ALWAYS_INLINE Vector6<typename Derived::Scalar> shift_twist(const Eigen::MatrixBase<Derived>& t,
+                                                                  const Eigen::MatrixBase<DerivedD>& b_minus_a) noexcept {
+  const auto& d = b_minus_a;
+  Vector6<typename Derived::Scalar> out;  // coefficient by coefficient (see detail::assign_cross)
+  out(0) = t(0), out(1) = t(1), out(2) = t(2);
+  out(3) = t(3) + (t(1) * d(2) - t(2) * d(1));
+  out(4) = t(4) + (t(2) * d(0) - t(0) * d(2));
+  out(5) = t(5) + (t(0) * d(1) - t(1) * d(0));
   return out;
 }
 
 /// A wrench [torque; force] applied at point a, re-expressed about point b (SPART's
 /// B_ab^T w): the force stays, the torque gains (a - b) x force. `a_minus_b` = a - b.
 template <class Derived, class DerivedD>
-Vector6<typename Derived::Scalar> shift_wrench(const Eigen::MatrixBase<Derived>& w,
-                                               const Eigen::MatrixBase<DerivedD>& a_minus_b) noexcept {
+SPART_ALWAYS_INLINE Vector6<typename Derived::Scalar> shift_wrench(const Eigen::MatrixBase<Derived>& w,
+                                                                   const Eigen::MatrixBase<DerivedD>& a_minus_b) noexcept {
+  const auto& d = a_minus_b;
   Vector6<typename Derived::Scalar> out;
-  const auto f = w.template tail<3>();
-  detail::assign_cross(out.template head<3>(), a_minus_b, f);
-  out.template head<3>() += w.template head<3>();
-  out.template tail<3>() = f;
+  out(0) = w(0) + (d(1) * w(5) - d(2) * w(4));
+  out(1) = w(1) + (d(2) * w(3) - d(0) * w(5));
+  out(2) = w(2) + (d(0) * w(4) - d(1) * w(3));
+  out(3) = w(3), out(4) = w(4), out(5) = w(5);
   return out;
 }
 

@@ -9,8 +9,11 @@ namespace spart {
 namespace detail {
 
 /// Subtree sums about each body i (root of the subtree, CoM r_i, velocity v_i) that column
-/// j of C needs: l_i = sum m (v - v_i), G_i = sum m (v - v_i)(r - r_i)^T, K_i = sum [omega x] I.
-/// One inward pass; composite_inertias must have run.
+/// j of C needs: l_i = sum m (v - v_i) and Q_i = K_i + tr(G_i) 1 - G_i, the torque per unit
+/// p^omega of the terms sum [omega x] I p^omega + sum m (r - r_i) x (p^omega x (v - v_i)),
+/// with G_i = sum m (v - v_i)(r - r_i)^T and K_i = sum [omega x] I. Q is linear in (K, G), so it
+/// is summed directly: a child's G gains D = l d^T + nu h^T when shifted to its parent, and Q
+/// gains tr(D) 1 - D. One inward pass; composite_inertias must have run.
 template <class Scalar, int N, int NB>
 void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
                          DynamicsData<Scalar, N, NB>& dyn) noexcept {
@@ -18,9 +21,8 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     dyn.relative_momentum[k].setZero();
-    dyn.velocity_moment[k].setZero();
     const Vector3<Scalar> w = kin.twist[k].template head<3>();
-    for (int c = 0; c < 3; ++c) assign_cross(dyn.spin_inertia[k].col(c), w, kin.inertia[k].col(c));  // [w x] I
+    for (int c = 0; c < 3; ++c) assign_cross(dyn.convective_moment[k].col(c), w, kin.inertia[k].col(c));  // [w x] I
     // Omega_i p_i
     assign_cross(dyn.motion_rate[k].template head<3>(), w, dyn.motion[k].template head<3>());
     assign_cross(dyn.motion_rate[k].template tail<3>(), w, dyn.motion[k].template tail<3>());
@@ -34,21 +36,13 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
     // shift the child's sums from (r_k, v_k) to (r_p, v_p), each entry written once
     const Vector3<Scalar> h = c.first_moment + c.mass * d;
     const Vector3<Scalar>& l = dyn.relative_momentum[k];
+    const Scalar trace = l(0) * d(0) + l(1) * d(1) + l(2) * d(2) + nu(0) * h(0) + nu(1) * h(1) + nu(2) * h(2);
     for (int col = 0; col < 3; ++col)
       for (int row = 0; row < 3; ++row)
-        dyn.velocity_moment[p](row, col) += dyn.velocity_moment[k](row, col) + l(row) * d(col) + nu(row) * h(col);
+        dyn.convective_moment[p](row, col) += dyn.convective_moment[k](row, col) - l(row) * d(col) - nu(row) * h(col) +
+                                              (row == col ? trace : Scalar(0));
     dyn.relative_momentum[p] += l + c.mass * nu;
-    dyn.spin_inertia[p] += dyn.spin_inertia[k];
   }
-}
-
-/// Q_i = K_i + tr(G_i) 1 - G_i: the torque per unit p^omega of the terms
-/// sum [omega x] I p^omega + sum m (r - r_i) x (p^omega x (v - v_i)).
-template <class Scalar, int N, int NB>
-Matrix3<Scalar> convective_moment(const DynamicsData<Scalar, N, NB>& dyn, std::size_t k) noexcept {
-  Matrix3<Scalar> Q = dyn.spin_inertia[k] - dyn.velocity_moment[k];
-  Q.diagonal().array() += dyn.velocity_moment[k].trace();
-  return Q;
 }
 
 /// Sum over the subtree of body k of the wrenches (M Ndot + Mdot N) for one column of N whose
@@ -74,10 +68,12 @@ Vector6<Scalar> convective_wrench(const RigidInertia<Scalar>& M, const Matrix3<S
 /// Column j of N is the twist p_j carried rigidly to every body of j's subtree; its rate
 /// involves only p_j, Omega_j p_j and the velocities relative to body j, so each column's wrench
 /// sum over a subtree follows from the subtree sums (mass, first moment, inertia,
-/// velocity_composites). Entry (i, j), i an ancestor of j: that wrench walked down to i;
-/// i a descendant: body i's subtree sums with j's column carried to i. O(n * depth).
+/// velocity_composites). Entry (i, j), i an ancestor of j: that wrench, shifted to the base
+/// CoM, against p_i carried there; i a descendant: body i's subtree sums with j's column
+/// carried to i, split at the base CoM too. O(n) shifts and n * depth short dot products.
 /// The base's translation columns are zero (P0's lower block is constant).
-/// Fills the composite fields of dyn. Needs forward_kinematics, link_inertias and velocities.
+/// Fills the composite fields of dyn and motion_at_base, motion_rate_at_base. Needs
+/// forward_kinematics, link_inertias and velocities.
 template <class Scalar, int N, int NB, class D0, class D0m, class Dm0, class Dm>
 void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
                         DynamicsData<Scalar, N, NB>& dyn, D0&& C0,
@@ -98,7 +94,7 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
   Cm0.setZero();
   Cm.setZero();
   {
-    const Matrix3<Scalar> Q = detail::convective_moment(dyn, 0);
+    const Matrix3<Scalar>& Q = dyn.convective_moment[0];
     for (int l = 0; l < 3; ++l) {
       const Vector3<Scalar> c = R0.col(l), a = w0.cross(c);
       const Vector6<Scalar> W = detail::convective_wrench(dyn.composite[0], Q, dyn.relative_momentum[0], a,
@@ -112,40 +108,43 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
     const int ck = model.bodies[kk].coordinate;
     if (ck < 0) continue;
     const RigidInertia<Scalar>& M = dyn.composite[kk];
-    const Matrix3<Scalar> Q = detail::convective_moment(dyn, kk);
+    const Matrix3<Scalar>& Q = dyn.convective_moment[kk];
     const Vector3<Scalar>& l = dyn.relative_momentum[kk];
-    const Vector3<Scalar> pw = dyn.motion[kk].template head<3>(), pv = dyn.motion[kk].template tail<3>();
-    // Row k against a column s carried to k: C(k, s) = alpha.a + beta.b' + gamma.c
-    const Vector6<Scalar> alpha_beta = M.apply(dyn.motion[kk]);
+    const Vector6<Scalar>& p = dyn.motion[kk];
+    const Vector3<Scalar> pw = p.template head<3>(), pv = p.template tail<3>();
+    const Vector3<Scalar> a_k = dyn.motion_rate[kk].template head<3>(), b_k = dyn.motion_rate[kk].template tail<3>();
+    const Vector3<Scalar> dr = kin.r[kk] - kin.r[0], dv = vel(kk) - vel(0);
+    // Column k carried to r0 (its twist and the rate of that twist), for the rows below k.
+    dyn.motion_at_base[kk] = shift_twist(p, -dr);
+    Vector6<Scalar>& rate0 = dyn.motion_rate_at_base[kk];
+    rate0.template head<3>() = a_k;
+    rate0.template tail<3>() = b_k + dr.cross(a_k) + dv.cross(pw);
+    // Column k: its wrench about r_k; C(k, k) there, the rows above k from it shifted to r0
+    // (a rigid shift keeps the power, so C(s, k) = (p_s at r0) . (W at r0)).
+    const Vector6<Scalar> W = detail::convective_wrench(M, Q, l, a_k, b_k, pw);
+    Cm(ck, ck) = detail::dot6(p, W);
+    const Vector6<Scalar> W0 = shift_wrench(W, dr);
+    C0m.col(ck).template head<3>().noalias() = R0.transpose() * W0.template head<3>();
+    C0m.col(ck).template tail<3>() = W0.template tail<3>();
+    // Row k against a column s carried to k, with a, b', c its rate and direction:
+    // C(k, s) = alpha.a + beta.b' + gamma.c, b' = b + a x (r_k - r_s) + c x (v_k - v_s). Split at
+    // r0: C(k, s) = a.x + c.y + beta.b0 with x, y from row k and b0 the linear rate of column s
+    // carried to r0 (rate0 above): nine products per entry.
+    const Vector6<Scalar> alpha_beta = M.apply(p);
     const Vector3<Scalar> alpha = alpha_beta.template head<3>(), beta = alpha_beta.template tail<3>();
     const Vector3<Scalar> gamma = Q.transpose() * pw + l.cross(pv);
-    // Column k: its wrench about r_k, walked towards the base.
-    Vector6<Scalar> W = detail::convective_wrench(M, Q, l, Vector3<Scalar>(dyn.motion_rate[kk].template head<3>()),
-                                                  Vector3<Scalar>(dyn.motion_rate[kk].template tail<3>()), pw);
-    Cm(ck, ck) = dyn.motion[kk].dot(W);
-    int i = k;
-    while (i > 0) {
-      const auto ki = static_cast<std::size_t>(i);
-      const int s = model.bodies[ki].parent;
+    const Vector3<Scalar> x = alpha + dr.cross(beta), y = gamma + dv.cross(beta);
+    // Base column l: a = w0 x e_l, c = e_l (e_l = R0 column l), b0 = 0: C(k, l) = e_l.(x x w0 + y).
+    Cm0.row(ck).template head<3>().noalias() = (R0.transpose() * (x.cross(w0) + y)).transpose();
+    for (int s = model.bodies[kk].parent; s > 0; s = model.bodies[static_cast<std::size_t>(s)].parent) {
       const auto ks = static_cast<std::size_t>(s);
-      detail::add_cross(W.template head<3>(), kin.r[ki] - kin.r[ks], W.template tail<3>(), Scalar(1));  // shift_wrench, in place
-      if (s == 0) {
-        C0m.col(ck).template head<3>().noalias() = R0.transpose() * W.template head<3>();
-        C0m.col(ck).template tail<3>() = W.template tail<3>();
-        // Base column l: a = w0 x e_l, c = e_l (e_l = R0 column l), b' = a x dr + e_l x dv, so
-        // C(k, l) = a.(alpha + dr x beta) + e_l.(gamma + dv x beta) = e_l.(x x w0 + y): one row.
-        const Vector3<Scalar> x = alpha + (kin.r[kk] - kin.r[0]).cross(beta);
-        const Vector3<Scalar> y = gamma + (vel(kk) - vel(0)).cross(beta);
-        Cm0.row(ck).template head<3>().noalias() = (R0.transpose() * (x.cross(w0) + y)).transpose();
-      } else if (model.bodies[ks].coordinate >= 0) {
-        const int cs = model.bodies[ks].coordinate;
-        Cm(cs, ck) = dyn.motion[ks].dot(W);
-        const Vector3<Scalar> dr = kin.r[kk] - kin.r[ks], dv = vel(kk) - vel(ks);
-        const Vector3<Scalar> a = dyn.motion_rate[ks].template head<3>(), c = dyn.motion[ks].template head<3>();
-        const Vector3<Scalar> b = dyn.motion_rate[ks].template tail<3>() + a.cross(dr) + c.cross(dv);
-        Cm(ck, cs) = alpha.dot(a) + beta.dot(b) + gamma.dot(c);
-      }
-      i = s;
+      const int cs = model.bodies[ks].coordinate;
+      if (cs < 0) continue;
+      const Vector6<Scalar>& p0 = dyn.motion_at_base[ks];
+      const Vector6<Scalar>& q0 = dyn.motion_rate_at_base[ks];
+      Cm(cs, ck) = detail::dot6(p0, W0);
+      Cm(ck, cs) = q0(0) * x(0) + q0(1) * x(1) + q0(2) * x(2) + q0(3) * beta(0) + q0(4) * beta(1) +
+                   q0(5) * beta(2) + p0(0) * y(0) + p0(1) * y(1) + p0(2) * y(2);
     }
   }
 }

@@ -27,6 +27,10 @@ struct DynamicsData {
   Array<Vector6<Scalar>, NBodies> motion{};
   /// Its time derivative, Omega_i p_i (the axis turns with the link).
   Array<Vector6<Scalar>, NBodies> motion_rate{};
+  /// H and C: p_i carried rigidly to the base CoM r0, [omega; v + omega x (r0 - r_i)], and (C)
+  /// the rate of that carried column, [Omega_i p_i angular; its linear rate at r0].
+  Array<Vector6<Scalar>, NBodies> motion_at_base{};
+  Array<Vector6<Scalar>, NBodies> motion_rate_at_base{};
   /// Inverse dynamics: wrench the body's joint transmits (about its CoM). Forward dynamics:
   /// articulated bias wrench.
   Array<Vector6<Scalar>, NBodies> wrench{};
@@ -39,11 +43,10 @@ struct DynamicsData {
   Array<Scalar, NBodies> articulated_force{};
   /// Forward dynamics: velocity-product part of each twist rate (B_dot t_parent + Omega p qdot).
   Array<Vector6<Scalar>, NBodies> bias_acceleration{};
-  /// Convective inertia: over each subtree, sum m_j (v_j - v_i), sum m_j (v_j - v_i)(r_j - r_i)^T
-  /// and sum [omega_j x] I_j (i: the subtree's root body).
+  /// Convective inertia: over each subtree (i: its root body), l_i = sum m_j (v_j - v_i) and
+  /// Q_i = K_i + tr(G_i) 1 - G_i, with G_i = sum m_j (v_j - v_i)(r_j - r_i)^T, K_i = sum [omega_j x] I_j.
   Array<Vector3<Scalar>, NBodies> relative_momentum{};
-  Array<Matrix3<Scalar>, NBodies> velocity_moment{};
-  Array<Matrix3<Scalar>, NBodies> spin_inertia{};
+  Array<Matrix3<Scalar>, NBodies> convective_moment{};
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
   DynamicsData() {
@@ -56,6 +59,8 @@ struct DynamicsData {
     detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_at_base, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate_at_base, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(wrench, num_bodies);
     detail::resize_if_dynamic<Matrix6<Scalar>, NBodies>(articulated, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(articulated_motion, num_bodies);
@@ -63,14 +68,13 @@ struct DynamicsData {
     detail::resize_if_dynamic<Scalar, NBodies>(articulated_force, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(bias_acceleration, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(relative_momentum, num_bodies);
-    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(velocity_moment, num_bodies);
-    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(spin_inertia, num_bodies);
+    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(convective_moment, num_bodies);
     for (int i = 0; i < num_bodies; ++i) {
       const auto k = static_cast<std::size_t>(i);
       composite[k] = RigidInertia<Scalar>{};
-      motion[k].setZero(); motion_rate[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
+      motion[k].setZero(); motion_rate[k].setZero(); motion_at_base[k].setZero(); motion_rate_at_base[k].setZero(); wrench[k].setZero(); articulated[k].setZero();
       articulated_motion[k].setZero(); pivot[k] = Scalar(0); articulated_force[k] = Scalar(0); bias_acceleration[k].setZero();
-      relative_momentum[k].setZero(); velocity_moment[k].setZero(); spin_inertia[k].setZero();
+      relative_momentum[k].setZero(); convective_moment[k].setZero();
     }
   }
 };

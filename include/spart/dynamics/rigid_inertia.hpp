@@ -51,7 +51,7 @@ struct RigidInertia {
 
   /// M t for a twist t = [omega; v_o]: the momentum, or the wrench of an acceleration.
   template <class Derived>
-  Vector6<Scalar> apply(const Eigen::MatrixBase<Derived>& t) const noexcept {
+  SPART_ALWAYS_INLINE Vector6<Scalar> apply(const Eigen::MatrixBase<Derived>& t) const noexcept {
     Vector6<Scalar> out;
     apply_to(t, out);
     return out;
@@ -60,7 +60,7 @@ struct RigidInertia {
   /// out = M t, written coefficient by coefficient (no temporaries read back wider than they
   /// were written: see detail::assign_cross).
   template <class Derived, class Out>
-  void apply_to(const Eigen::MatrixBase<Derived>& t, Out&& out) const noexcept {
+  SPART_ALWAYS_INLINE void apply_to(const Eigen::MatrixBase<Derived>& t, Out&& out) const noexcept {
     const Scalar w0 = t(0), w1 = t(1), w2 = t(2), v0 = t(3), v1 = t(4), v2 = t(5);
     const Scalar h0 = first_moment(0), h1 = first_moment(1), h2 = first_moment(2);
     const Matrix3<Scalar>& I = rotational;
