@@ -50,6 +50,29 @@ TEST(SingularInput, JointThatMovesNoInertiaIsReported) {
   EXPECT_TRUE(r.floating);  // the base block is still regular
 }
 
+TEST(SingularInput, JointThatMovesNoInertiaHasAnExactlyZeroRowAndColumnInH) {
+  // The same tip: its wrench M~_3 p_3 is exactly 0 about its own CoM, so H's diagonal entry and
+  // (the tip has no descendants) its whole row and column are exactly 0, on every FPU, not
+  // rounding noise that a Cholesky could take for a small positive pivot.
+  std::mt19937 rng(4);
+  ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
+  Body<double>& tip = model.body(3);
+  tip.inertia.setZero();
+  tip.p_com.setZero();
+  const State s = random_state(rng, 3, 3);
+  KinematicsData<double, Dynamic, Dynamic> kin(model);
+  DynamicsData<double, Dynamic, Dynamic> dyn(model);
+  update_kinematics(model, kin, s.R0, s.r0, s.qm, s.u0, s.um);
+  Eigen::MatrixXd H;
+  generalized_inertia(model, kin, dyn, H);
+  const int j = 6 + tip.coordinate;
+  for (int i = 0; i < H.rows(); ++i) {
+    EXPECT_EQ(H(i, j), 0.0) << "row " << i;
+    EXPECT_EQ(H(j, i), 0.0) << "column " << i;
+  }
+  EXPECT_GT(H(j - 1, j - 1), 0.0);  // the joint before it moves the tip's mass
+}
+
 TEST(SingularInput, JointThatMovesAlmostNoInertiaIsNotSingular) {
   // The same point mass 1 um off the joint's origin: pivot m (1e-6)^2 > 0, so the calls succeed,
   // with large but finite accelerations, and the pivot is there for the caller to judge.

@@ -5,6 +5,7 @@
 
 #include "spart/dynamics/generalized_inertia.hpp"
 #include "spart/dynamics/inverse_dynamics.hpp"
+#include "spart/dynamics/solve_6x6.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -18,7 +19,8 @@ namespace spart {
 ///     (Eq. 23 without the accelerations), and each body's own M_i, Mdot_i t_i - wF_i;
 ///  2. inward: articulated inertias M^_i = M_i + sum_c B_ci^T (M^_c - psi_c psi_c^T / d_c) B_ci with
 ///     psi_c = M^_c p_c, d_c = p_c^T psi_c, and their bias wrenches (fixed joints pass M^_c whole);
-///  3. base: (P0^T M^_0 P0) u0dot = tau0 - P0^T eta_0 (6x6 Cholesky); outward: for each body
+///  3. base: (P0^T M^_0 P0) u0dot = tau0 - P0^T eta_0 (6x6 L D L^T: solve_positive_definite_6x6);
+///     outward: for each body
 ///     qddot_i = (tau_i - p_i^T eta_i - psi_i^T (B_ip tdot_p + beta_i)) / d_i, tdot_i = ... + p_i qddot_i.
 /// B and Bdot are applied as shifts (cross products); O(n). Writes the twist rates into
 /// kin.twist_rate and the articulated quantities into dyn. Needs update_kinematics (or
@@ -84,9 +86,9 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
       const Scalar u = taum(c) - dyn.motion[k].dot(dyn.wrench[k]);
       dyn.articulated_force[k] = u;
       z += psi * ((u - psi.dot(dyn.bias_acceleration[k])) / d);
-      Matrix6<Scalar> Xa = X;
-      Xa.noalias() -= (psi / d) * psi.transpose();
-      add_shifted_inertia(Xa, Vector3<Scalar>(kin.r[p] - kin.r[k]), dyn.articulated[p]);
+      const Scalar inverse_d = Scalar(1) / d;  // X - psi psi^T / d, shifted without forming it
+      detail::add_shifted_inertia_of([&X, &psi, inverse_d](int r, int cl) { return X(r, cl) - psi(r) * psi(cl) * inverse_d; },
+                                     Vector3<Scalar>(kin.r[p] - kin.r[k]), dyn.articulated[p]);
     } else {
       add_shifted_inertia(X, Vector3<Scalar>(kin.r[p] - kin.r[k]), dyn.articulated[p]);
     }
@@ -103,9 +105,8 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
   Vector6<Scalar> rhs = tau0;
   rhs.template head<3>().noalias() -= R0.transpose() * dyn.wrench[0].template head<3>();
   rhs.template tail<3>() -= dyn.wrench[0].template tail<3>();
-  const Eigen::LLT<Matrix6<Scalar>> llt(A0);
-  ok = ok && llt.info() == Eigen::Success;
-  const Vector6<Scalar> x = llt.solve(rhs);
+  Vector6<Scalar> x;
+  ok = detail::solve_positive_definite_6x6(A0, rhs, x) && ok;
   u0dot = x;
   kin.twist_rate[0].template head<3>().noalias() = R0 * x.template head<3>();
   kin.twist_rate[0].template tail<3>() = x.template tail<3>();

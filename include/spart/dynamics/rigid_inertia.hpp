@@ -92,28 +92,53 @@ struct RigidInertia {
   }
 };
 
+namespace detail {
+/// add_shifted_inertia for the symmetric 6x6 X whose entry (r, c) is x(r, c): the entries are
+/// read through `x`, so that a caller can shift X - psi psi^T / d without forming it.
+template <class Scalar, class Entry>
+SPART_ALWAYS_INLINE void add_shifted_inertia_of(const Entry& x, const Vector3<Scalar>& o_minus_c,
+                                                Matrix6<Scalar>& out) noexcept {
+  const Scalar s0 = o_minus_c(0), s1 = o_minus_c(1), s2 = o_minus_c(2);
+  Scalar Y[3][3], Yn[3][3];  // Yn[r][j] = Y(r, j) - (s x D.col(j))(r)
+  for (int j = 0; j < 3; ++j) {
+    for (int r = 0; r < 3; ++r) Y[r][j] = x(r, 3 + j);
+    const Scalar d0 = x(3, 3 + j), d1 = x(4, 3 + j), d2 = x(5, 3 + j);
+    Yn[0][j] = Y[0][j] - (s1 * d2 - s2 * d1);
+    Yn[1][j] = Y[1][j] - (s2 * d0 - s0 * d2);
+    Yn[2][j] = Y[2][j] - (s0 * d1 - s1 * d0);
+  }
+  // (z x s)(c) for a row z of Y or Yn
+  const auto cross_s = [s0, s1, s2](const Scalar* z, int c) {
+    return c == 0 ? z[1] * s2 - z[2] * s1 : (c == 1 ? z[2] * s0 - z[0] * s2 : z[0] * s1 - z[1] * s0);
+  };
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r <= c; ++r) {
+      const Scalar v = x(r, c) + cross_s(Yn[r], c) + cross_s(Y[c], r);
+      out(r, c) += v;
+      if (r != c) out(c, r) += v;
+    }
+  for (int j = 0; j < 3; ++j)
+    for (int r = 0; r < 3; ++r) {
+      out(r, 3 + j) += Yn[r][j];
+      out(3 + j, r) += Yn[r][j];
+    }
+  for (int c = 3; c < 6; ++c)
+    for (int r = 3; r <= c; ++r) {
+      const Scalar v = x(r, c);
+      out(r, c) += v;
+      if (r != c) out(c, r) += v;
+    }
+}
+}  // namespace detail
+
 /// B^T X B for a symmetric 6x6 inertia X given about point c and B the rigid shift of twists
-/// from point o to c (B = [1 0; [s x] 1], s = o - c): X re-expressed about o. Works on the
-/// 3x3 blocks [A Y; Y^T D] with cross products; B is never formed.
+/// from point o to c (B = [1 0; [s x] 1], s = o - c): X re-expressed about o, added to `out`.
+/// On the 3x3 blocks [A Y; Y^T D]: Y' = Y - S D and A' = A + Y' S + (Y S)^T (S = [s x]; row r
+/// of Z S is (z_r x s)^T), D' = D. Entry by entry, each written once; the symmetric blocks are
+/// computed on and above the diagonal and mirrored, so `out` stays symmetric to the last bit.
 template <class Scalar>
 void add_shifted_inertia(const Matrix6<Scalar>& X, const Vector3<Scalar>& o_minus_c, Matrix6<Scalar>& out) noexcept {
-  const Vector3<Scalar>& s = o_minus_c;
-  const auto A = X.template topLeftCorner<3, 3>();
-  const auto Y = X.template topRightCorner<3, 3>();
-  const auto D = X.template bottomRightCorner<3, 3>();
-  // Y' = Y + S^T D = Y - S D (S = [s x]; columns s x D_j)
-  Matrix3<Scalar> Yn;
-  for (int j = 0; j < 3; ++j) Yn.col(j) = Y.col(j) - s.cross(D.col(j));
-  // A' = A + Y S + (Y S)^T + S^T D S = A + Y' S + (Y S)^T; rows of X S are (x_r x s)^T
-  Matrix3<Scalar> YS, YnS;
-  for (int r = 0; r < 3; ++r) {
-    YS.row(r) = Y.row(r).transpose().cross(s).transpose();
-    YnS.row(r) = Yn.row(r).transpose().cross(s).transpose();
-  }
-  out.template topLeftCorner<3, 3>() += A + YnS + YS.transpose();
-  out.template topRightCorner<3, 3>() += Yn;
-  out.template bottomLeftCorner<3, 3>() += Yn.transpose();
-  out.template bottomRightCorner<3, 3>() += D;
+  detail::add_shifted_inertia_of([&X](int r, int c) { return X(r, c); }, o_minus_c, out);
 }
 
 }  // namespace spart
