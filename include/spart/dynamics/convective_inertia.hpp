@@ -49,15 +49,18 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
 /// twist at r_k has rate-of-direction a (angular), b (linear) and direction c (angular):
 /// per body [I a + [omega x] I c; m (b + a x (r - r_k) + c x (v - v_k))], summed about r_k.
 template <class Scalar>
-Vector6<Scalar> convective_wrench(const RigidInertia<Scalar>& M, const Matrix3<Scalar>& Q, const Vector3<Scalar>& l,
-                                  const Vector3<Scalar>& a, const Vector3<Scalar>& b,
-                                  const Vector3<Scalar>& c) noexcept {
-  Vector6<Scalar> w;
-  w.template head<3>().noalias() = M.rotational * a + Q * c;
-  add_cross(w.template head<3>(), M.first_moment, b, Scalar(1));
-  w.template tail<3>() = M.mass * b;
-  add_cross(w.template tail<3>(), a, M.first_moment, Scalar(1));
-  add_cross(w.template tail<3>(), c, l, Scalar(1));
+SPART_ALWAYS_INLINE Vector6<Scalar> convective_wrench(const RigidInertia<Scalar>& M, const Matrix3<Scalar>& Q,
+                                                      const Vector3<Scalar>& l, const Vector3<Scalar>& a,
+                                                      const Vector3<Scalar>& b, const Vector3<Scalar>& c) noexcept {
+  const Matrix3<Scalar>& I = M.rotational;
+  const Vector3<Scalar>& h = M.first_moment;
+  Vector6<Scalar> w;  // coefficient by coefficient (see assign_cross)
+  for (int r = 0; r < 3; ++r) {
+    const int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
+    w(r) = I(r, 0) * a(0) + I(r, 1) * a(1) + I(r, 2) * a(2) + Q(r, 0) * c(0) + Q(r, 1) * c(1) + Q(r, 2) * c(2) +
+           (h(r1) * b(r2) - h(r2) * b(r1));
+    w(3 + r) = M.mass * b(r) + (a(r1) * h(r2) - a(r2) * h(r1)) + (c(r1) * l(r2) - c(r2) * l(r1));
+  }
   return w;
 }
 
