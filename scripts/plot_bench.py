@@ -5,7 +5,9 @@
     scripts/plot_bench.py bench.csv docs/images/bench.png
 
 Needs matplotlib (scripts/bench's venv: build/pin-venv/bin/pip install matplotlib).
-Plots the chain sweep: spart at fixed sizes (double and float) and Pinocchio (double), log-log.
+Plots the chain sweep: spart at fixed sizes (double and float) and Pinocchio (double), log-log,
+the fastest round of each case (min_ns: the statistic docs/performance.md compares, as the
+least disturbed by a shared machine).
 """
 import csv
 import json
@@ -30,7 +32,7 @@ def main(source: str, target: str) -> None:
             if not row["model"].startswith("chain"):
                 continue
             key = (row["algo"], row["library"], row["path"], row["scalar"])
-            points[key].append((int(row["n"]), float(row["median_ns"])))
+            points[key].append((int(row["n"]), float(row["min_ns"])))
     fig, axes = plt.subplots(3, 3, figsize=(12, 11), sharex=True)
     for ax, algo in zip(axes.flat, ALGOS):
         for library, path, scalar, style, label in SERIES:
@@ -44,7 +46,7 @@ def main(source: str, target: str) -> None:
         ax.set_xlabel("joints n")
         ax.set_ylabel("µs per call")
     axes.flat[0].legend()
-    fig.suptitle("spart bench: serial chains on a floating base (median of the rounds)")
+    fig.suptitle("spart bench: serial chains on a floating base (fastest of the rounds)")
     fig.tight_layout()
     fig.savefig(target, dpi=110)
 

@@ -136,11 +136,9 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 /// spart and Pinocchio on one state: the same poses, H, C u, inverse and forward dynamics, and
-/// end-effector velocity. Bound: 1e-12 relative. Measured (bound set to 0): before spart's
-/// one-point forward dynamics, at most 3.9e-15 over every chain and model of the bench; with it,
-/// on chain7 and kuka_iiwa, at most 2.0e-14 (forward dynamics of kuka_iiwa), 5e-16 for poses
-/// (docs/dynamics.md says why forward dynamics rounds more now); a modelling mismatch gives
-/// differences of order 1.
+/// end-effector velocity. Bound: 1e-12 relative. Measured (bound set to 0, before the hot-path
+/// changes of issue 8): at most 3.9e-15 over every chain and model of the bench, 5e-16 for poses;
+/// a modelling mismatch gives differences of order 1.
 void check_agreement(const ModelXd& m, const Converted& c, const State& s, const std::string& name,
                      std::vector<std::string>& errors) {
   constexpr double bound = 1e-12;

@@ -35,14 +35,20 @@ TEST(SingularInput, RegularModelSucceeds) {
   EXPECT_TRUE(r.forward && r.cholesky && r.floating);
 }
 
-TEST(SingularInput, JointThatMovesNoInertiaIsReported) {
-  // Last link: a point mass at the last joint's origin. It passes validate (mass behind the
-  // joint, PSD inertia allowed), but that joint moves no inertia: H is singular, pivot d = 0.
-  std::mt19937 rng(4);
+/// A 3-link chain whose last link is a point mass at the last joint's origin. It passes validate
+/// (mass behind the joint, PSD inertia allowed), but that joint moves no inertia.
+ModelXd chain_with_point_mass_tip(std::mt19937& rng) {
   ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
   Body<double>& tip = model.body(3);
   tip.inertia.setZero();
   tip.p_com.setZero();
+  return model;
+}
+
+TEST(SingularInput, JointThatMovesNoInertiaIsReported) {
+  // H is singular, pivot d = 0.
+  std::mt19937 rng(4);
+  const ModelXd model = chain_with_point_mass_tip(rng);
   ASSERT_TRUE(validate(model, ValidationOptions{false}).ok());
   const Outcome r = run(model, random_state(rng, 3, 3));
   EXPECT_FALSE(r.forward);
@@ -55,17 +61,14 @@ TEST(SingularInput, JointThatMovesNoInertiaHasAnExactlyZeroRowAndColumnInH) {
   // (the tip has no descendants) its whole row and column are exactly 0, on every FPU, not
   // rounding noise that a Cholesky could take for a small positive pivot.
   std::mt19937 rng(4);
-  ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
-  Body<double>& tip = model.body(3);
-  tip.inertia.setZero();
-  tip.p_com.setZero();
+  const ModelXd model = chain_with_point_mass_tip(rng);
   const State s = random_state(rng, 3, 3);
   KinematicsData<double, Dynamic, Dynamic> kin(model);
   DynamicsData<double, Dynamic, Dynamic> dyn(model);
   update_kinematics(model, kin, s.R0, s.r0, s.qm, s.u0, s.um);
   Eigen::MatrixXd H;
   generalized_inertia(model, kin, dyn, H);
-  const int j = 6 + tip.coordinate;
+  const int j = 6 + model.body(3).coordinate;
   for (int i = 0; i < H.rows(); ++i) {
     EXPECT_EQ(H(i, j), 0.0) << "row " << i;
     EXPECT_EQ(H(j, i), 0.0) << "column " << i;
