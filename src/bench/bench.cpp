@@ -188,6 +188,7 @@ Summary summarize(const std::vector<Result>& results) {
       if (const auto p = pin.find(key(r.info)); p != pin.end())
         s.ratios.push_back({{"model", r.info.model}, {"n", r.info.n}, {"algo", r.info.algo}, {"scalar", r.info.scalar},
                             {"path", r.info.path}, {"ratio", r.median_ns / p->second->median_ns},
+                            {"ratio_min", r.min_ns / p->second->min_ns},
                             {"pinocchio_algo", pinocchio_counterpart(r.info.algo)}});
   return s;
 }
@@ -214,11 +215,11 @@ void print_table(const std::vector<Result>& results, const Summary& s, const std
                   c["scalar"].get<std::string>().c_str());
   }
   if (!s.ratios.empty()) {
-    std::printf("\nspart / Pinocchio (median over median; below 1: spart is faster)\n");
+    std::printf("\nspart / Pinocchio (median over median, min over min; below 1: spart is faster)\n");
     for (const auto& r : s.ratios)
-      std::printf("  %-24s %-12s %-6s %-7s %6.3f  (vs %s)\n", r["model"].get<std::string>().c_str(),
+      std::printf("  %-24s %-12s %-6s %-7s %6.3f %6.3f  (vs %s)\n", r["model"].get<std::string>().c_str(),
                   r["algo"].get<std::string>().c_str(), r["scalar"].get<std::string>().c_str(),
-                  r["path"].get<std::string>().c_str(), r["ratio"].get<double>(),
+                  r["path"].get<std::string>().c_str(), r["ratio"].get<double>(), r["ratio_min"].get<double>(),
                   r["pinocchio_algo"].get<std::string>().c_str());
   }
 }
