@@ -36,15 +36,6 @@ SPART_ALWAYS_INLINE typename DerivedA::Scalar dot6(const Eigen::MatrixBase<Deriv
   return a(0) * b(0) + a(1) * b(1) + a(2) * b(2) + a(3) * b(3) + a(4) * b(4) + a(5) * b(5);
 }
 
-/// out += scale * (a x b), coefficient by coefficient (as assign_cross).
-template <class Out, class DerivedA, class DerivedB, class Scalar>
-SPART_ALWAYS_INLINE void add_cross(Out&& out, const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
-               Scalar scale) noexcept {
-  const auto a0 = a(0), a1 = a(1), a2 = a(2), b0 = b(0), b1 = b(1), b2 = b(2);
-  out.coeffRef(0) += scale * (a1 * b2 - a2 * b1);
-  out.coeffRef(1) += scale * (a2 * b0 - a0 * b2);
-  out.coeffRef(2) += scale * (a0 * b1 - a1 * b0);
-}
 }  // namespace detail
 
 /// Rotation matrix (active: child-to-parent components) of `angle` about the unit `axis`.

@@ -26,14 +26,6 @@ struct RigidInertia {
     return r;
   }
 
-  /// The sum of two inertias about the same point.
-  RigidInertia& operator+=(const RigidInertia& other) noexcept {
-    mass += other.mass;
-    first_moment += other.first_moment;
-    rotational += other.rotational;
-    return *this;
-  }
-
   /// Adds `other`, given about the point o + offset, to this inertia about o (SPART's
   /// B^T M B of MCB, done on the ten numbers): with d = offset and h' = h + m d,
   /// I_o = I_(o+d) - d h^T - h' d^T + (h.d + h'.d) 1.
