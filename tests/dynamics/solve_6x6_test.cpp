@@ -1,4 +1,4 @@
-// The base's 6x6 solve (floating-base inverse dynamics): against Eigen's LLT
+// The base's 6x6 solve (forward dynamics, floating-base inverse dynamics): against Eigen's LLT
 // on random symmetric positive definite matrices of spread conditioning, and its refusals.
 #include "spart/dynamics/solve_6x6.hpp"
 

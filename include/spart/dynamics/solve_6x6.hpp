@@ -1,5 +1,5 @@
 // spart/dynamics/solve_6x6.hpp - the 6x6 symmetric positive definite solve of the base
-// (floating-base inverse dynamics), without Eigen's general-size LLT.
+// (forward dynamics, floating-base inverse dynamics), without Eigen's general-size LLT.
 #pragma once
 
 #include "spart/config.hpp"
