@@ -77,9 +77,16 @@ void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData
   const int nq = model.num_coordinates();
   if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
     H.derived().resize(6 + nq, 6 + nq);
-  generalized_inertia(model, kin, dyn, H.template topLeftCorner<6, 6>(), H.topRightCorner(6, nq),
-                      H.bottomRightCorner(nq, nq));
-  H.bottomLeftCorner(nq, 6) = H.topRightCorner(6, nq).transpose();
+  if constexpr (N != Dynamic && detail::Plain<Derived>::RowsAtCompileTime == 6 + N) {
+    // fixed-size blocks: the zeroing and the mirrored copy unroll (no loops over runtime sizes)
+    generalized_inertia(model, kin, dyn, H.template topLeftCorner<6, 6>(), H.template topRightCorner<6, N>(),
+                        H.template bottomRightCorner<N, N>());
+    H.template bottomLeftCorner<N, 6>() = H.template topRightCorner<6, N>().transpose();
+  } else {
+    generalized_inertia(model, kin, dyn, H.template topLeftCorner<6, 6>(), H.topRightCorner(6, nq),
+                        H.bottomRightCorner(nq, nq));
+    H.bottomLeftCorner(nq, 6) = H.topRightCorner(6, nq).transpose();
+  }
 }
 
 }  // namespace spart
