@@ -33,6 +33,7 @@ macro(spart_test_group name)
 endmacro()
 spart_test_group(kinematics attitude_test.cpp model/validate_test.cpp model/dh_test.cpp
   kinematics/reference_test.cpp kinematics/independent_test.cpp kinematics/tree_test.cpp
+  kinematics/trigonometry_test.cpp
   io/robot_json_test.cpp bench/chain_test.cpp)
 # float: the same algorithms in single precision. OFF in the sanitizer preset (the double
 # suite runs the same code paths under the sanitizers there; CI time).
@@ -89,10 +90,11 @@ if(SPART_TEST_DOC_SNIPPETS)
 endif()
 
 # The core's constraints: no heap allocation in any call, and no exceptions or RTTI needed.
-# Both are properties of the code, not of the optimization level (Eigen picks its temporaries at
-# compile time), and the sanitizer preset (debug-asan) runs the same algorithms in the main
-# suite: that preset turns them off (SPART_TEST_CONSTRAINTS=OFF) to save CI a third of its
-# build; every other build, and so CI's release run, has them.
+# Both are properties of the code, not of the optimization level or the target (Eigen picks its
+# temporaries at compile time), and the sanitizer and aarch64 presets run the same algorithms in
+# the main suite: they turn them off (SPART_TEST_CONSTRAINTS=OFF) to save CI a third of their
+# builds; every other build, and so CI's release run, has them (the Cortex-M images are built
+# with -fno-exceptions -fno-rtti as well).
 option(SPART_TEST_CONSTRAINTS "Build the no-allocation and no-exceptions tests" ON)
 if(SPART_TEST_CONSTRAINTS)
   # No heap allocation in any call: its own executable, because it replaces the

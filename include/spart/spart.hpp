@@ -34,4 +34,5 @@
 #include "spart/simulation/floating_base_plant.hpp"
 #include "spart/simulation/rk4.hpp"
 #include "spart/spatial.hpp"
+#include "spart/trigonometry.hpp"
 #include "spart/version.hpp"

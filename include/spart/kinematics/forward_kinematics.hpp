@@ -6,20 +6,19 @@
 #include "spart/kinematics/kinematics_data.hpp"
 #include "spart/model/model.hpp"
 #include "spart/spatial.hpp"
+#include "spart/trigonometry.hpp"
 
 namespace spart {
 
 namespace detail {
 /// The joint frame after the joint's motion: R_joint turned about the axis for a revolute joint
 /// (`which` from coordinate_axis), R_joint itself otherwise.
-template <class Scalar, class DerivedQ>
+template <class Scalar, class DerivedC>
 void move_joint_frame(const Matrix3<Scalar>& R_joint, const Body<Scalar>& b, int which,
-                      const Eigen::MatrixBase<DerivedQ>& qm, Matrix3<Scalar>& moved) noexcept {
+                      const Eigen::MatrixBase<DerivedC>& joint_cos, const Eigen::MatrixBase<DerivedC>& joint_sin,
+                      Matrix3<Scalar>& moved) noexcept {
   if (b.joint == JointType::revolute) {
-    using std::cos;
-    using std::sin;
-    const Scalar q = qm(b.coordinate);
-    multiply_by_axis_rotation(R_joint, b.axis, which, cos(q), sin(q), moved);
+    multiply_by_axis_rotation(R_joint, b.axis, which, joint_cos(b.coordinate), joint_sin(b.coordinate), moved);
   } else {
     moved = R_joint;
   }
@@ -36,6 +35,12 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
   data.R[0] = R0;
   data.r[0] = r0;
   const int nb = model.num_bodies();
+  // the angles first, each independent of the others (a pass that overlaps in the pipeline,
+  // where inside the outward pass each would wait for its parent's pose)
+  for (int i = 1; i < nb; ++i) {
+    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(i)];
+    if (b.joint == JointType::revolute) sin_cos(qm(b.coordinate), data.joint_sin(b.coordinate), data.joint_cos(b.coordinate));
+  }
   for (int i = 1; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Body<Scalar>& b = model.bodies[k];
@@ -54,11 +59,11 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
     Vector3<Scalar> offset = b.p_com;
     if (b.joint == JointType::prismatic) offset += b.axis * qm(b.coordinate);
     if (b.R_com == Matrix3<Scalar>::Identity()) {
-      detail::move_joint_frame(data.R_joint[k], b, which, qm, data.R[k]);
+      detail::move_joint_frame(data.R_joint[k], b, which, data.joint_cos, data.joint_sin, data.R[k]);
       data.joint_to_com[k].noalias() = data.R[k] * offset;
     } else {
       Matrix3<Scalar> moved;
-      detail::move_joint_frame(data.R_joint[k], b, which, qm, moved);
+      detail::move_joint_frame(data.R_joint[k], b, which, data.joint_cos, data.joint_sin, moved);
       data.R[k].noalias() = moved * b.R_com;
       data.joint_to_com[k].noalias() = moved * offset;
     }

@@ -22,6 +22,8 @@ struct KinematicsData {
   Array<Vector6<Scalar>, NBodies> twist_rate{};  ///< time derivative of the twist [t0dot, tLdot]
   Array<Matrix3<Scalar>, NBodies> inertia{};  ///< inertia about the CoM, inertial frame [I0, Im]
   VectorN<Scalar, N> joint_rates;             ///< the um given to velocities() [um]
+  /// cos and sin of each revolute joint's angle (by coordinate), from forward_kinematics
+  VectorN<Scalar, N> joint_cos, joint_sin;
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
   KinematicsData() {
@@ -32,6 +34,8 @@ struct KinematicsData {
 
   void resize(int num_bodies, int num_coordinates) {
     joint_rates.setZero(num_coordinates);
+    joint_cos.setOnes(num_coordinates);
+    joint_sin.setZero(num_coordinates);
     detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(R_joint, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(r_joint, num_bodies);
     detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(axis, num_bodies);

@@ -1,0 +1,108 @@
+// spart/trigonometry.hpp - sine and cosine of one angle together, for the joint angles of
+// forward kinematics, without a call into libm (glibc's sincos was a quarter of the time of
+// forward kinematics on the 7-joint chain: docs/performance.md).
+#pragma once
+
+#include "spart/config.hpp"
+
+#include <cmath>
+#include <type_traits>
+
+namespace spart {
+
+namespace detail {
+/// Reduction constants and Taylor coefficients (-1)^k / (2k+1)! and (-1)^k / (2k)! of the
+/// kernels on [-pi/4, pi/4]; pi/2 = P1 + P2 + P3 to well beyond the type's precision, P1 and
+/// P2 with few enough significant bits that k P1 and k P2 are exact for every k the range
+/// allows (|k| < 2^20 for double, 2^12 for float).
+template <class Scalar>
+struct SinCosKernel;
+
+template <>
+struct SinCosKernel<double> {
+  static constexpr double two_over_pi = 0.636619772367581343075535053490057448;
+  static constexpr double P1 = 0x1.921fb544p+0;       // 33 significant bits
+  static constexpr double P2 = 0x1.0b4611a6p-34;      // 33 significant bits
+  static constexpr double P3 = 0x1.3198a2e037073p-69;
+  static constexpr double round_shift = 0x1.8p52;     // x + 1.5 2^52 - 1.5 2^52: nearest integer
+  static constexpr double max_angle = 1e5;            // |k| <= 63662 < 2^20
+  static constexpr double tiny = 0x1p-27;             // x^3/6 below half an ulp of x
+  // first omitted terms at pi/4: r^19/19! = 8e-20 and r^20/20! = 3e-21, below half an ulp
+  static constexpr double sin_coefficients[] = {-1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880,
+                                                -1.0 / 39916800, 1.0 / 6227020800,
+                                                -1.0 / 1307674368000, 1.0 / 355687428096000};
+  static constexpr double cos_coefficients[] = {-1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320,
+                                                -1.0 / 3628800, 1.0 / 479001600,
+                                                -1.0 / 87178291200, 1.0 / 20922789888000,
+                                                -1.0 / 6402373705728000};
+};
+
+template <>
+struct SinCosKernel<float> {
+  static constexpr float two_over_pi = 0.636619772367581343f;
+  static constexpr float P1 = 0x1.922p+0f;            // 12 significant bits
+  static constexpr float P2 = -0x1.2aep-18f;          // 12 significant bits
+  static constexpr float P3 = -0x1.de973ep-31f;
+  static constexpr float round_shift = 0x1.8p23f;
+  // |k| <= 64: k P1 and k P2 exact, and k times the error of P1 + P2 + P3 (2^-55) stays far
+  // below the closest a float comes to a multiple of pi/2 (at |x| = 6000 it was 2 ulp)
+  static constexpr float max_angle = 100.0f;
+  static constexpr float tiny = 0x1p-12f;             // x^3/6 below half an ulp of x
+  // first omitted terms at pi/4: r^11/11! = 2e-9 and r^12/12! = 1e-10, below half an ulp
+  static constexpr float sin_coefficients[] = {-1.0f / 6, 1.0f / 120, -1.0f / 5040, 1.0f / 362880};
+  static constexpr float cos_coefficients[] = {-1.0f / 2, 1.0f / 24, -1.0f / 720, 1.0f / 40320,
+                                               -1.0f / 3628800};
+};
+
+/// c[0] + z (c[1] + z (... c[n-1])), unrolled.
+template <class Scalar, std::size_t Size>
+SPART_ALWAYS_INLINE Scalar horner(const Scalar (&c)[Size], Scalar z) noexcept {
+  Scalar sum = c[Size - 1];
+  for (std::size_t i = Size - 1; i-- > 0;) sum = c[i] + z * sum;
+  return sum;
+}
+}  // namespace detail
+
+/// s = sin(x) and c = cos(x). For double and float: reduced by the nearest multiple k pi/2
+/// (three-part pi/2, exact products) and evaluated by Taylor polynomials on [-pi/4, pi/4];
+/// within 1.4 ulp of the exact values for |x| up to 1e5 (double) or 100 (float),
+/// which tests/kinematics/trigonometry_test.cpp checks against long double. Larger, infinite
+/// or NaN angles, and every other Scalar, go to std::sin and std::cos (NaN stays NaN).
+template <class Scalar>
+SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
+  if constexpr (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>) {
+    using K = detail::SinCosKernel<Scalar>;
+    const Scalar magnitude = std::abs(x);
+    if (magnitude < K::tiny) {  // sin x = x (keeps the sign of -0) and cos x = 1 to the last bit
+      s = x, c = Scalar(1);
+      return;
+    }
+    if (magnitude <= K::max_angle) {  // false for NaN
+      const Scalar kf = (x * K::two_over_pi + K::round_shift) - K::round_shift;
+      // x - k pi/2 = r + tail: a and b exact, the two roundings after them recovered exactly
+      // (Fast2Sum: |a| >= |b| and |r1| >= |c|)
+      const Scalar a = x - kf * K::P1, b = kf * K::P2, c3 = kf * K::P3;
+      const Scalar r1 = a - b;
+      const Scalar r = r1 - c3;
+      const Scalar tail = ((a - r1) - b) + ((r1 - r) - c3);
+      const Scalar z = r * r;
+      // sin(r + tail) = sin r + tail cos r, cos(r + tail) = cos r - tail sin r, to first order
+      const Scalar sin_r = r + (r * z * detail::horner(K::sin_coefficients, z) + tail * (Scalar(1) - Scalar(0.5) * z));
+      const Scalar cos_r = Scalar(1) + (z * detail::horner(K::cos_coefficients, z) - tail * r);
+      // quadrant k mod 4 (two's complement: -1 & 3 == 3): 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s),
+      // by selects rather than branches (the quadrant of a joint angle is not predictable)
+      const int k = static_cast<int>(kf);
+      const bool swap = (k & 1) != 0;
+      const Scalar sin_x = swap ? cos_r : sin_r, cos_x = swap ? sin_r : cos_r;
+      s = (k & 2) != 0 ? -sin_x : sin_x;
+      c = ((k + 1) & 2) != 0 ? -cos_x : cos_x;
+      return;
+    }
+  }
+  using std::cos;
+  using std::sin;
+  s = sin(x);
+  c = cos(x);
+}
+
+}  // namespace spart
