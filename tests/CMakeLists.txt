@@ -53,6 +53,13 @@ target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 target_include_directories(spart_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/bench/include)  # the bench's chains
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 
+# sin_cos in a -ffast-math build falls back to std::sin/std::cos (spart/trigonometry.hpp): its
+# own small executable, so that the flag reaches no other file.
+add_executable(spart_fast_math_test kinematics/trigonometry_fast_math_test.cpp)
+target_link_libraries(spart_fast_math_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+target_compile_options(spart_fast_math_test PRIVATE -ffast-math)
+gtest_discover_tests(spart_fast_math_test DISCOVERY_TIMEOUT 60)
+
 # The docs' code blocks compile and run: each is copied from the Markdown at configure time.
 # OFF in the sanitizer preset (CI time: the snippets call what the suite tests).
 option(SPART_TEST_DOC_SNIPPETS "Compile and run the docs' code blocks" ON)

@@ -5,12 +5,23 @@
 
 #include "spart/config.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <type_traits>
 
 namespace spart {
 
 namespace detail {
+/// The kernel below needs IEEE arithmetic as written: evaluated in the type's own precision
+/// (FLT_EVAL_METHOD 0; x87 extended precision would keep the rounding shift's bits) and not
+/// reassociated (-ffast-math folds (v + shift) - shift to v and the recovered tail to 0, and
+/// gave sin 1 = 0). Otherwise sin_cos is std::sin and std::cos.
+#if defined(__FAST_MATH__) || !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+inline constexpr bool sin_cos_kernel_usable = false;
+#else
+inline constexpr bool sin_cos_kernel_usable = true;
+#endif
+
 /// Reduction constants and Taylor coefficients (-1)^k / (2k+1)! and (-1)^k / (2k)! of the
 /// kernels on [-pi/4, pi/4]; pi/2 = P1 + P2 + P3 to well beyond the type's precision, P1 and
 /// P2 with few enough significant bits that k P1 and k P2 are exact for every k the range
@@ -21,8 +32,8 @@ struct SinCosKernel;
 template <>
 struct SinCosKernel<double> {
   static constexpr double two_over_pi = 0.636619772367581343075535053490057448;
-  static constexpr double P1 = 0x1.921fb544p+0;       // 33 significant bits
-  static constexpr double P2 = 0x1.0b4611a6p-34;      // 33 significant bits
+  static constexpr double P1 = 0x1.921fb544p+0;       // 31 significant bits
+  static constexpr double P2 = 0x1.0b4611a6p-34;      // 32 significant bits
   static constexpr double P3 = 0x1.3198a2e037073p-69;
   static constexpr double round_shift = 0x1.8p52;     // x + 1.5 2^52 - 1.5 2^52: nearest integer
   static constexpr double max_angle = 1e5;            // |k| <= 63662 < 2^20
@@ -65,12 +76,14 @@ SPART_ALWAYS_INLINE Scalar horner(const Scalar (&c)[Size], Scalar z) noexcept {
 
 /// s = sin(x) and c = cos(x). For double and float: reduced by the nearest multiple k pi/2
 /// (three-part pi/2, exact products) and evaluated by Taylor polynomials on [-pi/4, pi/4];
-/// within 1.4 ulp of the exact values for |x| up to 1e5 (double) or 100 (float),
+/// within 1.5 ulp of the exact values for |x| up to 1e5 (double) or 100 (float),
 /// which tests/kinematics/trigonometry_test.cpp checks against long double. Larger, infinite
-/// or NaN angles, and every other Scalar, go to std::sin and std::cos (NaN stays NaN).
+/// or NaN angles, every other Scalar, and builds where the kernel's arithmetic does not hold
+/// (-ffast-math, x87 extended precision: detail::sin_cos_kernel_usable) go to std::sin and
+/// std::cos (NaN stays NaN).
 template <class Scalar>
 SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
-  if constexpr (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>) {
+  if constexpr (detail::sin_cos_kernel_usable && (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>)) {
     using K = detail::SinCosKernel<Scalar>;
     const Scalar magnitude = std::abs(x);
     if (magnitude < K::tiny) {  // sin x = x (keeps the sign of -0) and cos x = 1 to the last bit
@@ -80,7 +93,7 @@ SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept
     if (magnitude <= K::max_angle) {  // false for NaN
       const Scalar kf = (x * K::two_over_pi + K::round_shift) - K::round_shift;
       // x - k pi/2 = r + tail: a and b exact, the two roundings after them recovered exactly
-      // (Fast2Sum: |a| >= |b| and |r1| >= |c|)
+      // (Fast2Sum: |r1| >= |c3|, and |a| >= |b| or else a - b is exact itself)
       const Scalar a = x - kf * K::P1, b = kf * K::P2, c3 = kf * K::P3;
       const Scalar r1 = a - b;
       const Scalar r = r1 - c3;

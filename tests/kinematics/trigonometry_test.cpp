@@ -12,12 +12,12 @@
 namespace spart::test {
 namespace {
 
-// Error in units in the last place of T at the exact value (long double: 64 or 113 bits).
+// Error in units in the last place of T in the binade of the exact value (long double: 64 or
+// 113 bits; an exact value just below a power of two is judged by the ulp below it).
 template <class T>
 double ulps(T got, long double exact) {
-  const T nearest = static_cast<T>(exact);
-  const long double ulp = static_cast<long double>(std::nextafter(std::abs(nearest), std::numeric_limits<T>::infinity())) -
-                          static_cast<long double>(std::abs(nearest));
+  if (exact == 0) return got == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+  const long double ulp = std::ldexp(1.0L, std::ilogb(exact) - (std::numeric_limits<T>::digits - 1));
   return static_cast<double>(std::abs(static_cast<long double>(got) - exact) / ulp);
 }
 
@@ -36,20 +36,25 @@ void check(T x, Worst& w) {
   if (!(ec <= w.cos)) w.cos = ec, w.cos_at = lx;
 }
 
-// Measured worst errors: 1.15 ulp with FMA contraction, 1.37 without (both types). Without
+// Measured worst errors here: 1.15 ulp with FMA contraction, 1.37 without (both types; a longer
+// search in review found 1.18 and 1.40, the cos kernel at |r| near pi/4). Without
 // the reduction's tail term the worst was 2.3 ulp (double, |x| near 1e5), and the float
 // reduction beyond its range 2.2 ulp: 1.5 fails both, and any wrong coefficient or quadrant
 // is off by far more.
 constexpr double kMaxUlps = 1.5;
 
 template <class T>
-void check_range(T max_angle, int multiples) {
+void check_range(T max_angle) {
+  // the reference must be finer than T by far (it is not where long double is double)
+  if (std::numeric_limits<long double>::digits < std::numeric_limits<T>::digits + 10)
+    GTEST_SKIP() << "long double has " << std::numeric_limits<long double>::digits << " bits";
+  const long double half_pi = 1.570796326794896619231321691639751442L;
+  const int multiples = static_cast<int>(static_cast<long double>(max_angle) / half_pi);  // all of the range
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   Worst w;
   for (int i = 0; i < 100000; ++i) check(static_cast<T>(7.0 * unit(rng)), w);       // joint angles
   for (int i = 0; i < 100000; ++i) check(static_cast<T>(static_cast<double>(max_angle) * unit(rng)), w);
-  const long double half_pi = 1.570796326794896619231321691639751442L;
   for (int k = -multiples; k <= multiples; ++k) {  // the closest T to k pi/2 and 3 neighbours each side
     T x = static_cast<T>(static_cast<long double>(k) * half_pi);
     for (int j = 0; j < 3; ++j) x = std::nextafter(x, -std::numeric_limits<T>::infinity());
@@ -60,9 +65,12 @@ void check_range(T max_angle, int multiples) {
   EXPECT_LE(w.cos, kMaxUlps) << "cos at " << static_cast<double>(w.cos_at);
 }
 
-TEST(SinCos, DoubleWithinOneAndAHalfUlpsUpTo1e5) { check_range<double>(1e5, 63000); }
+TEST(SinCos, DoubleWithinOneAndAHalfUlpsUpTo1e5) {
+  ASSERT_TRUE(detail::sin_cos_kernel_usable) << "this build computes sin_cos by std::sin and std::cos";
+  check_range<double>(1e5);
+}
 
-TEST(SinCos, FloatWithinOneAndAHalfUlpsUpTo100) { check_range<float>(100.0f, 63); }
+TEST(SinCos, FloatWithinOneAndAHalfUlpsUpTo100) { check_range<float>(100.0f); }
 
 template <class T>
 void check_special() {
@@ -79,7 +87,8 @@ void check_special() {
   EXPECT_EQ(s, std::numeric_limits<T>::denorm_min());
   EXPECT_EQ(c, T(1));
   // beyond the reduced range: the standard library's values, to the bit
-  for (const T x : {T(1e6), T(-3e7), T(1e30), std::numeric_limits<T>::max()}) {
+  const T beyond = std::nextafter(detail::SinCosKernel<T>::max_angle, std::numeric_limits<T>::infinity());
+  for (const T x : {beyond, -beyond, T(1e6), T(-3e7), T(1e30), std::numeric_limits<T>::max()}) {
     sin_cos(x, s, c);
     EXPECT_EQ(s, std::sin(x)) << x;
     EXPECT_EQ(c, std::cos(x)) << x;
