@@ -36,11 +36,11 @@ void check(T x, Worst& w) {
   if (!(ec <= w.cos)) w.cos = ec, w.cos_at = lx;
 }
 
-// Measured worst errors here: 1.15 ulp with FMA contraction, 1.37 without (both types; a longer
-// search in review found 1.18 and 1.40, the cos kernel at |r| near pi/4). Without
-// the reduction's tail term the worst was 2.3 ulp (double, |x| near 1e5), and the float
-// reduction beyond its range 2.2 ulp: 1.5 fails both, and any wrong coefficient or quadrant
-// is off by far more.
+// Worst errors this test measures: 1.11 ulp with FMA contraction (-march=native), 1.26 without
+// (-ffp-contract=off); a wider search against quad precision in review found 1.18 and 1.40
+// (the cos kernel at |r| near pi/4). With the reduction's tail term dropped the worst is 2.1
+// (double) and 2.3 (float), and the float reduction stretched to 6000 gives 2.2: 1.5 fails all
+// three, and any wrong coefficient or quadrant is off by far more.
 constexpr double kMaxUlps = 1.5;
 
 template <class T>
