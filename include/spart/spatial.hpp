@@ -29,6 +29,16 @@ SPART_ALWAYS_INLINE void assign_cross(Out&& out, const Eigen::MatrixBase<Derived
   out.coeffRef(1) = a2 * b0 - a0 * b2;
   out.coeffRef(2) = a0 * b1 - a1 * b0;
 }
+/// out = A B for a 3x3 A and a 3 x K B (K = 1 or 3), column by column: each column of out is
+/// A's columns scaled by that column of B and summed. As fast as Eigen's fixed-size product for
+/// double; for float Eigen's takes 4-wide packets over 3 rows, and forward kinematics with
+/// these is 15 % faster (docs/performance.md). `out` must not alias A or B.
+template <class DerivedA, class DerivedB, class Out>
+SPART_ALWAYS_INLINE void multiply_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedB>& B,
+                                     Out&& out) noexcept {
+  for (int c = 0; c < B.cols(); ++c) out.col(c) = A.col(0) * B(0, c) + A.col(1) * B(1, c) + A.col(2) * B(2, c);
+}
+
 /// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,
 /// whose coefficient-wise results a vectorized dot product would read back two at a time.
 template <class DerivedA, class DerivedB>
@@ -85,7 +95,7 @@ void multiply_by_axis_rotation(const Matrix3<Scalar>& A, const Vector3<Scalar>& 
     Matrix3<Scalar> rotation = skew(axis) * s;
     rotation.noalias() += ((Scalar(1) - c) * axis) * axis.transpose();
     rotation.diagonal().array() += c;
-    out.noalias() = A * rotation;
+    detail::multiply_to(A, rotation, out);
     return;
   }
   if (which >= 3) s = -s;

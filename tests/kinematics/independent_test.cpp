@@ -81,5 +81,30 @@ TEST(IndependentRoutes, SpartReferenceModels) {
   for (const auto& name : reference_names()) check_all_routes(load_reference(name).robot.model, rng, name);
 }
 
+// link_inertias (R I R^T, computed column by column and mirrored) against Eigen's product of the
+// three matrices: the same sums in another order, so round-off only (measured < 2e-16 of the
+// largest entry; asserted 1e-14), and exactly symmetric. A swapped index or an entry left
+// unmirrored is an O(1) error.
+void check_link_inertias(const ModelXd& model, std::mt19937& rng, const std::string& label) {
+  const State s = random_state(rng, model.num_coordinates());
+  KinematicsData<double, Dynamic, Dynamic> kin(model);
+  forward_kinematics(model, kin, s.R0, s.r0, s.qm);
+  link_inertias(model, kin);
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Matrix3d expected = kin.R[k] * model.body(i).inertia * kin.R[k].transpose();
+    const std::string where = label + " body " + std::to_string(i);
+    SPART_EXPECT_NEAR_REL(kin.inertia[k], expected, 1e-14, where + ": R I R^T");
+    EXPECT_TRUE(kin.inertia[k] == kin.inertia[k].transpose()) << where << ": exactly symmetric";
+  }
+}
+
+TEST(IndependentRoutes, LinkInertiasAreRotatedAndExactlySymmetric) {
+  std::mt19937 rng(20261214);
+  for (const auto& t : topologies())
+    check_link_inertias(random_tree(t.parents, rng, JointMix::mixed, t.fixed), rng, t.name);
+  for (const auto& name : reference_names()) check_link_inertias(load_reference(name).robot.model, rng, name);
+}
+
 }  // namespace
 }  // namespace spart::test

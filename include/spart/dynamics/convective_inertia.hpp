@@ -102,7 +102,7 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
       const Vector3<Scalar> c = R0.col(l), a = w0.cross(c);
       const Vector6<Scalar> W = detail::convective_wrench(dyn.composite[0], Q, dyn.relative_momentum[0], a,
                                                           Vector3<Scalar>::Zero().eval(), c);
-      C0.col(l).template head<3>().noalias() = R0.transpose() * W.template head<3>();
+      detail::multiply_to(R0.transpose(), W.template head<3>(), C0.col(l).template head<3>());
       C0.col(l).template tail<3>() = W.template tail<3>();
     }
   }
@@ -127,7 +127,7 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
     const Vector6<Scalar> W = detail::convective_wrench(M, Q, l, a_k, b_k, pw);
     Cm(ck, ck) = detail::dot6(p, W);
     const Vector6<Scalar> W0 = shift_wrench(W, dr);
-    C0m.col(ck).template head<3>().noalias() = R0.transpose() * W0.template head<3>();
+    detail::multiply_to(R0.transpose(), W0.template head<3>(), C0m.col(ck).template head<3>());
     C0m.col(ck).template tail<3>() = W0.template tail<3>();
     // Row k against a column s carried to k, with a, b', c its rate and direction:
     // C(k, s) = alpha.a + beta.b' + gamma.c, b' = b + a x (r_k - r_s) + c x (v_k - v_s). Split at

@@ -49,7 +49,9 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
     X.template topLeftCorner<3, 3>() = kin.inertia[k];
     X.template bottomRightCorner<3, 3>().diagonal().setConstant(b.mass);
     Vector6<Scalar>& eta = dyn.wrench[k];
-    eta.template head<3>() = w.cross(kin.inertia[k] * w);
+    Vector3<Scalar> Iw;
+    detail::multiply_to(kin.inertia[k], w, Iw);
+    eta.template head<3>() = w.cross(Iw);
     eta.template tail<3>().setZero();
     if (i == 0) {
       eta -= wF0;

@@ -44,7 +44,7 @@ void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData
       const int ci = model.bodies[ki].coordinate;
       if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = detail::dot6(dyn.motion_at_base[ki], F0);
     }
-    H0m.col(cj).template head<3>().noalias() = R0.transpose() * F0.template head<3>();
+    detail::multiply_to(R0.transpose(), F0.template head<3>(), H0m.col(cj).template head<3>());
     H0m.col(cj).template tail<3>() = F0.template tail<3>();
   }
 }
@@ -65,7 +65,7 @@ void generalized_inertia_base_rows(const Model<Scalar, N, NB>& model, const Kine
     const int cj = model.bodies[kj].coordinate;
     if (cj < 0) continue;
     const Vector6<Scalar> F = shift_wrench(dyn.composite[kj].apply(dyn.motion[kj]), kin.r[kj] - kin.r[0]);
-    H0m.col(cj).template head<3>().noalias() = R0.transpose() * F.template head<3>();
+    detail::multiply_to(R0.transpose(), F.template head<3>(), H0m.col(cj).template head<3>());
     H0m.col(cj).template tail<3>() = F.template tail<3>();
   }
 }

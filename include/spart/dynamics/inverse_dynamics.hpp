@@ -25,8 +25,10 @@ void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData
     const Vector3<Scalar> w = kin.twist[k].template head<3>();
     Vector6<Scalar>& f = dyn.wrench[k];
     // [I wdot + w x I w; m a] - wF
-    f.template head<3>().noalias() = kin.inertia[k] * kin.twist_rate[k].template head<3>();
-    f.template head<3>() += w.cross(kin.inertia[k] * w);
+    Vector3<Scalar> Iw;
+    detail::multiply_to(kin.inertia[k], kin.twist_rate[k].template head<3>(), f.template head<3>());
+    detail::multiply_to(kin.inertia[k], w, Iw);
+    f.template head<3>() += w.cross(Iw);
     f.template tail<3>() = model.bodies[k].mass * kin.twist_rate[k].template tail<3>();
     if (i == 0) f -= wF0;
     else f -= wFm.col(i - 1);
@@ -38,7 +40,7 @@ void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData
     if (b.coordinate >= 0) taum(b.coordinate) = joint_twist_vector(model, kin, i).dot(dyn.wrench[k]);
     dyn.wrench[p] += shift_wrench(dyn.wrench[k], kin.r[k] - kin.r[p]);
   }
-  tau0.template head<3>().noalias() = kin.R[0].transpose() * dyn.wrench[0].template head<3>();
+  detail::multiply_to(kin.R[0].transpose(), dyn.wrench[0].template head<3>(), tau0.template head<3>());
   tau0.template tail<3>() = dyn.wrench[0].template tail<3>();
 }
 

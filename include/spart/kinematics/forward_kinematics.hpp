@@ -46,11 +46,11 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
     const Body<Scalar>& b = model.bodies[k];
     const auto p = static_cast<std::size_t>(b.parent);
     // Joint frame, fixed on the parent link (Eq. 2).
-    data.R_joint[k].noalias() = data.R[p] * b.R_joint;
-    data.r_joint[k].noalias() = data.R[p] * b.p_joint;
+    detail::multiply_to(data.R[p], b.R_joint, data.R_joint[k]);
+    detail::multiply_to(data.R[p], b.p_joint, data.r_joint[k]);
     data.r_joint[k] += data.r[p];
     const int which = detail::coordinate_axis(b.axis);
-    if (which < 0) data.axis[k].noalias() = data.R_joint[k] * b.axis;  // Eq. (8)
+    if (which < 0) detail::multiply_to(data.R_joint[k], b.axis, data.axis[k]);  // Eq. (8)
     else if (which < 3) data.axis[k] = data.R_joint[k].col(which);
     else data.axis[k] = -data.R_joint[k].col(which - 3);
     // Link CoM frame after the joint motion (Eq. 3). A CoM frame parallel to the joint frame
@@ -60,23 +60,34 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
     if (b.joint == JointType::prismatic) offset += b.axis * qm(b.coordinate);
     if (b.R_com == Matrix3<Scalar>::Identity()) {
       detail::move_joint_frame(data.R_joint[k], b, which, data.joint_cos, data.joint_sin, data.R[k]);
-      data.joint_to_com[k].noalias() = data.R[k] * offset;
+      detail::multiply_to(data.R[k], offset, data.joint_to_com[k]);
     } else {
       Matrix3<Scalar> moved;
       detail::move_joint_frame(data.R_joint[k], b, which, data.joint_cos, data.joint_sin, moved);
-      data.R[k].noalias() = moved * b.R_com;
-      data.joint_to_com[k].noalias() = moved * offset;
+      detail::multiply_to(moved, b.R_com, data.R[k]);
+      detail::multiply_to(moved, offset, data.joint_to_com[k]);
     }
     data.r[k] = data.r_joint[k] + data.joint_to_com[k];
   }
 }
 
-/// Inertias about each CoM projected in the inertial frame, Eq. (9). Needs forward_kinematics.
+/// Inertias about each CoM projected in the inertial frame, R I R^T, Eq. (9). Needs
+/// forward_kinematics. The entries on and above the diagonal are computed once and mirrored
+/// (symmetric to the last bit).
 template <class Scalar, int N, int NB>
 void link_inertias(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data) noexcept {
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    data.inertia[k].noalias() = data.R[k] * model.bodies[k].inertia * data.R[k].transpose();
+    const Matrix3<Scalar>& R = data.R[k];
+    Matrix3<Scalar> RI;
+    detail::multiply_to(R, model.bodies[k].inertia, RI);
+    Matrix3<Scalar>& out = data.inertia[k];
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r <= c; ++r) {
+        const Scalar v = RI(r, 0) * R(c, 0) + RI(r, 1) * R(c, 1) + RI(r, 2) * R(c, 2);
+        out(r, c) = v;
+        if (r != c) out(c, r) = v;
+      }
   }
 }
 
