@@ -32,11 +32,18 @@ SPART_ALWAYS_INLINE void assign_cross(Out&& out, const Eigen::MatrixBase<Derived
 /// out = A B for a 3x3 A and a 3 x K B (K = 1 or 3), column by column: each column of out is
 /// A's columns scaled by that column of B and summed. As fast as Eigen's fixed-size product for
 /// double; for float Eigen's takes 4-wide packets over 3 rows, and forward kinematics with
-/// these is 15 % faster (docs/performance.md). `out` must not alias A or B.
+/// these is 15 % faster (docs/performance.md). Where Eigen does not vectorize, Eigen's product.
+/// `out` must not alias A or B.
 template <class DerivedA, class DerivedB, class Out>
 SPART_ALWAYS_INLINE void multiply_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedB>& B,
                                      Out&& out) noexcept {
+#ifdef EIGEN_VECTORIZE
   for (int c = 0; c < B.cols(); ++c) out.col(c) = A.col(0) * B(0, c) + A.col(1) * B(1, c) + A.col(2) * B(2, c);
+#else
+  // Without SIMD (Cortex-M) Eigen's product is already scalar code, and at -O2 the column
+  // expressions above cost the kinematics a third more instructions there (docs/embedded.md).
+  out.noalias() = A * B;
+#endif
 }
 
 /// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,
