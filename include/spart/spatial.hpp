@@ -29,6 +29,7 @@ SPART_ALWAYS_INLINE void assign_cross(Out&& out, const Eigen::MatrixBase<Derived
   out.coeffRef(1) = a2 * b0 - a0 * b2;
   out.coeffRef(2) = a0 * b1 - a1 * b0;
 }
+
 /// out = A B for a 3x3 A and a 3 x K B (K = 1 or 3), column by column: each column of out is
 /// A's columns scaled by that column of B and summed. As fast as Eigen's fixed-size product for
 /// double; for float Eigen's takes 4-wide packets over 3 rows, and forward kinematics with
@@ -44,6 +45,23 @@ SPART_ALWAYS_INLINE void multiply_to(const Eigen::MatrixBase<DerivedA>& A, const
   // expressions above cost the kinematics a third more instructions there (docs/embedded.md).
   out.noalias() = A * B;
 #endif
+}
+
+/// out = A S A^T for a 3x3 A and a symmetric 3x3 S (an inertia turned into another frame), into
+/// the top-left 3x3 of `out`: the six entries on and above the diagonal once each, written
+/// out (no loop left for -O2 to keep), and mirrored, so that out is symmetric to the last bit.
+template <class DerivedA, class DerivedS, class Out>
+SPART_ALWAYS_INLINE void rotate_symmetric_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedS>& S,
+                                             Out&& out) noexcept {
+  Matrix3<typename DerivedA::Scalar> AS;
+  multiply_to(A, S, AS);
+  const auto entry = [&](int r, int c) { return AS(r, 0) * A(c, 0) + AS(r, 1) * A(c, 1) + AS(r, 2) * A(c, 2); };
+  out(0, 0) = entry(0, 0);
+  out(1, 1) = entry(1, 1);
+  out(2, 2) = entry(2, 2);
+  out(0, 1) = out(1, 0) = entry(0, 1);
+  out(0, 2) = out(2, 0) = entry(0, 2);
+  out(1, 2) = out(2, 1) = entry(1, 2);
 }
 
 /// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,

@@ -81,10 +81,10 @@ TEST(IndependentRoutes, SpartReferenceModels) {
   for (const auto& name : reference_names()) check_all_routes(load_reference(name).robot.model, rng, name);
 }
 
-// link_inertias (R I R^T, computed column by column and mirrored) against Eigen's product of the
-// three matrices: the same sums in another order, so round-off only (measured < 2e-16 of the
-// largest entry; asserted 1e-14), and exactly symmetric. A swapped index or an entry left
-// unmirrored is an O(1) error.
+// link_inertias (R I R^T, the upper half computed and mirrored) against Eigen's product of the
+// three matrices: the same sums in another order, so round-off only (worst over 200,000 random
+// rotations and inertias, full and diagonal: 5.4e-16 of the largest entry; asserted 1e-14), and
+// exactly symmetric. A swapped index or an entry left unmirrored is an O(1) error.
 void check_link_inertias(const ModelXd& model, std::mt19937& rng, const std::string& label) {
   const State s = random_state(rng, model.num_coordinates());
   KinematicsData<double, Dynamic, Dynamic> kin(model);

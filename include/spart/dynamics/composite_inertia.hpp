@@ -36,11 +36,7 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
 /// (H0 of Eq. 44 when M is the whole system's composite inertia M~_0), into H0 (6x6).
 template <class Scalar, class Out>
 void base_inertia_to(const Matrix3<Scalar>& R0, const RigidInertia<Scalar>& M, Out&& H0) noexcept {
-  // R0^T I R0, each entry once and mirrored (symmetric to the last bit)
-  const Matrix3<Scalar> IR0 = M.rotational * R0;
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r <= c; ++r)
-      H0(r, c) = H0(c, r) = R0(0, r) * IR0(0, c) + R0(1, r) * IR0(1, c) + R0(2, r) * IR0(2, c);
+  detail::rotate_symmetric_to(R0.transpose(), M.rotational, H0);  // R0^T I R0
   // R0^T [h x]: entry (r, c) = R0.col(r) . (h x e_c); and its transpose below
   const Scalar h0 = M.first_moment(0), h1 = M.first_moment(1), h2 = M.first_moment(2);
   for (int r = 0; r < 3; ++r) {

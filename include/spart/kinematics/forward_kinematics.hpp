@@ -72,22 +72,12 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
 }
 
 /// Inertias about each CoM projected in the inertial frame, R I R^T, Eq. (9). Needs
-/// forward_kinematics. The entries on and above the diagonal are computed once and mirrored
-/// (symmetric to the last bit).
+/// forward_kinematics. Symmetric to the last bit (detail::rotate_symmetric_to).
 template <class Scalar, int N, int NB>
 void link_inertias(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data) noexcept {
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Matrix3<Scalar>& R = data.R[k];
-    Matrix3<Scalar> RI;
-    detail::multiply_to(R, model.bodies[k].inertia, RI);
-    Matrix3<Scalar>& out = data.inertia[k];
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r <= c; ++r) {
-        const Scalar v = RI(r, 0) * R(c, 0) + RI(r, 1) * R(c, 1) + RI(r, 2) * R(c, 2);
-        out(r, c) = v;
-        if (r != c) out(c, r) = v;
-      }
+    detail::rotate_symmetric_to(data.R[k], model.bodies[k].inertia, data.inertia[k]);
   }
 }
 
