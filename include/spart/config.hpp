@@ -12,6 +12,15 @@
 /// inertia times twist): called out of line, their results go through memory and come back
 /// wider than they were written (a store-forwarding stall, see detail::assign_cross).
 #define SPART_ALWAYS_INLINE EIGEN_ALWAYS_INLINE
+/// Keeps a rarely taken branch (another shape of tree) out of the hot function's body.
+#define SPART_NEVER_INLINE EIGEN_DONT_INLINE
+/// Before a short loop meant for the vectorizer: GCC otherwise unrolls some (float's four
+/// angles in sin_cos_each) before it looks at them.
+#if defined(__GNUC__)
+#define SPART_VECTORIZE_NOT_UNROLL _Pragma("GCC unroll 1")
+#else
+#define SPART_VECTORIZE_NOT_UNROLL
+#endif
 
 namespace spart {
 

@@ -5,6 +5,8 @@
 
 #include "spart/config.hpp"
 
+#include <Eigen/Core>
+
 #include <cfloat>
 #include <cmath>
 #include <type_traits>
@@ -74,6 +76,34 @@ SPART_ALWAYS_INLINE Scalar horner(const Scalar (&c)[Size], Scalar z) noexcept {
 }
 }  // namespace detail
 
+namespace detail {
+/// sin_cos's kernel for tiny < |x| <= max_angle: reduced by the nearest multiple k pi/2 and
+/// evaluated on [-pi/4, pi/4] (branch-free, so that sin_cos_each's loop over four angles
+/// vectorizes).
+template <class Scalar>
+SPART_ALWAYS_INLINE void sin_cos_in_range(Scalar x, Scalar& s, Scalar& c) noexcept {
+  using K = SinCosKernel<Scalar>;
+  const Scalar kf = (x * K::two_over_pi + K::round_shift) - K::round_shift;
+  // x - k pi/2 = r + tail: a and b exact, the two roundings after them recovered exactly
+  // (Fast2Sum: |r1| >= |c3|, and |a| >= |b| or else a - b is exact itself)
+  const Scalar a = x - kf * K::P1, b = kf * K::P2, c3 = kf * K::P3;
+  const Scalar r1 = a - b;
+  const Scalar r = r1 - c3;
+  const Scalar tail = ((a - r1) - b) + ((r1 - r) - c3);
+  const Scalar z = r * r;
+  // sin(r + tail) = sin r + tail cos r, cos(r + tail) = cos r - tail sin r, to first order
+  const Scalar sin_r = r + (r * z * detail::horner(K::sin_coefficients, z) + tail * (Scalar(1) - Scalar(0.5) * z));
+  const Scalar cos_r = Scalar(1) + (z * detail::horner(K::cos_coefficients, z) - tail * r);
+  // quadrant k mod 4 (two's complement: -1 & 3 == 3): 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s),
+  // by selects rather than branches (the quadrant of a joint angle is not predictable)
+  const int k = static_cast<int>(kf);
+  const bool swap = (k & 1) != 0;
+  const Scalar sin_x = swap ? cos_r : sin_r, cos_x = swap ? sin_r : cos_r;
+  s = (k & 2) != 0 ? -sin_x : sin_x;
+  c = ((k + 1) & 2) != 0 ? -cos_x : cos_x;
+}
+}  // namespace detail
+
 /// s = sin(x) and c = cos(x). For double and float: reduced by the nearest multiple k pi/2
 /// (three-part pi/2, exact products) and evaluated by Taylor polynomials on [-pi/4, pi/4];
 /// within 1.5 ulp of the exact values for |x| up to 1e5 (double) or 100 (float),
@@ -91,24 +121,7 @@ SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept
       return;
     }
     if (magnitude <= K::max_angle) {  // false for NaN
-      const Scalar kf = (x * K::two_over_pi + K::round_shift) - K::round_shift;
-      // x - k pi/2 = r + tail: a and b exact, the two roundings after them recovered exactly
-      // (Fast2Sum: |r1| >= |c3|, and |a| >= |b| or else a - b is exact itself)
-      const Scalar a = x - kf * K::P1, b = kf * K::P2, c3 = kf * K::P3;
-      const Scalar r1 = a - b;
-      const Scalar r = r1 - c3;
-      const Scalar tail = ((a - r1) - b) + ((r1 - r) - c3);
-      const Scalar z = r * r;
-      // sin(r + tail) = sin r + tail cos r, cos(r + tail) = cos r - tail sin r, to first order
-      const Scalar sin_r = r + (r * z * detail::horner(K::sin_coefficients, z) + tail * (Scalar(1) - Scalar(0.5) * z));
-      const Scalar cos_r = Scalar(1) + (z * detail::horner(K::cos_coefficients, z) - tail * r);
-      // quadrant k mod 4 (two's complement: -1 & 3 == 3): 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s),
-      // by selects rather than branches (the quadrant of a joint angle is not predictable)
-      const int k = static_cast<int>(kf);
-      const bool swap = (k & 1) != 0;
-      const Scalar sin_x = swap ? cos_r : sin_r, cos_x = swap ? sin_r : cos_r;
-      s = (k & 2) != 0 ? -sin_x : sin_x;
-      c = ((k + 1) & 2) != 0 ? -cos_x : cos_x;
+      detail::sin_cos_in_range(x, s, c);
       return;
     }
   }
@@ -116,6 +129,49 @@ SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept
   using std::sin;
   s = sin(x);
   c = cos(x);
+}
+
+/// s(i) = sin(x(i)) and c(i) = cos(x(i)) for a vector of angles (the joint angles of forward
+/// kinematics): sin_cos's kernel on four angles at a time, written as a loop the compiler
+/// vectorizes (the same operations, so the same accuracy: tests/kinematics/trigonometry_test.cpp).
+/// A group with an angle beyond the kernel's range (or NaN) goes to sin_cos angle by angle;
+/// so do fewer than four angles, and every angle where Eigen does not vectorize.
+template <class DerivedX, class DerivedS, class DerivedC>
+void sin_cos_each(const Eigen::MatrixBase<DerivedX>& x, const Eigen::MatrixBase<DerivedS>& s_out,
+                  const Eigen::MatrixBase<DerivedC>& c_out) noexcept {
+  using Scalar = typename DerivedX::Scalar;
+  auto& s = const_cast<Eigen::MatrixBase<DerivedS>&>(s_out);  // Eigen's idiom for writable blocks
+  auto& c = const_cast<Eigen::MatrixBase<DerivedC>&>(c_out);
+  const Eigen::Index n = x.size();
+#ifdef EIGEN_VECTORIZE
+  if constexpr (detail::sin_cos_kernel_usable && (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>)) {
+    using K = detail::SinCosKernel<Scalar>;
+    // groups of four, the last one moved back to end at n (its overlap is computed twice, to
+    // the same values)
+    for (Eigen::Index start = 0; n >= 4 && start < n; start += 4) {
+      if (start + 4 > n) start = n - 4;
+      bool in_range = true;
+      for (Eigen::Index k = start; k < start + 4; ++k) {
+        const Scalar magnitude = std::abs(x(k));
+        in_range = in_range & (magnitude <= K::max_angle);  // false for NaN
+      }
+      if (!in_range) {
+        for (Eigen::Index k = start; k < start + 4; ++k) sin_cos(x(k), s(k), c(k));
+        continue;
+      }
+      SPART_VECTORIZE_NOT_UNROLL
+      for (Eigen::Index k = start; k < start + 4; ++k) {
+        Scalar sk, ck;
+        detail::sin_cos_in_range(x(k), sk, ck);
+        const bool tiny = std::abs(x(k)) < K::tiny;  // sin x = x (keeps the sign of -0), cos x = 1
+        s(k) = tiny ? x(k) : sk;
+        c(k) = tiny ? Scalar(1) : ck;
+      }
+    }
+    if (n >= 4) return;
+  }
+#endif
+  for (Eigen::Index i = 0; i < n; ++i) sin_cos(x(i), s(i), c(i));
 }
 
 }  // namespace spart

@@ -7,6 +7,8 @@
 #include "../support/random_models.hpp"
 #include "../support/reference.hpp"
 
+#include <map>
+
 namespace spart::test {
 namespace {
 
@@ -118,6 +120,73 @@ TEST(DynamicsRoutes, RecursiveInertiaEqualsNtMN) {
     EXPECT_TRUE((B0 == H0)) << c.label;
     SPART_EXPECT_NEAR_REL(B0m, H0m, kExactRel, c.label + " base rows");
   }
+}
+
+TEST(DynamicsRoutes, InertiaOnEveryCoordinateLayout) {
+  // H's entries between joints take one of three routes by how the coordinates lie on the tree
+  // (detail::coordinate_layout): each topology must reach the route named here, so that the
+  // test above covers all three, and a model whose coordinates are not numbered along its arms
+  // (here serial7 numbered backwards) takes the walk and gives the same H, permuted.
+  using detail::CoordinateLayout;
+  const std::map<std::string, CoordinateLayout> expected = {
+      {"serial7", CoordinateLayout::serial},
+      {"serial_with_fixed_joints", CoordinateLayout::serial},
+      {"branched_at_base", CoordinateLayout::runs_from_base},
+      {"arms_from_base_with_fixed", CoordinateLayout::runs_from_base},
+      {"branched_mid_arm", CoordinateLayout::tree},
+      {"with_fixed_joints", CoordinateLayout::tree}};
+  std::mt19937 rng(8);
+  for (const auto& t : topologies()) {
+    ASSERT_EQ(expected.count(t.name), 1u) << t.name;
+    EXPECT_EQ(detail::coordinate_layout(random_tree(t.parents, rng, JointMix::mixed, t.fixed)), expected.at(t.name))
+        << t.name;
+  }
+  const ModelXd forward = random_tree({0, 1, 2, 3, 4, 5, 6}, rng);
+  ModelXd backward = forward;
+  const int nq = forward.num_coordinates();
+  for (int i = 1; i <= backward.num_links(); ++i) backward.body(i).coordinate = nq - 1 - forward.body(i).coordinate;
+  ASSERT_TRUE(validate(backward).ok());
+  EXPECT_EQ(detail::coordinate_layout(backward), CoordinateLayout::tree);
+  State s = random_state(rng, nq, forward.num_links());
+  State s_backward = s;
+  s_backward.qm = s.qm.reverse();
+  s_backward.um = s.um.reverse();
+  const Eigen::MatrixXd H = recursive_H(forward, Motion{forward, s}.now());
+  const Eigen::MatrixXd H_backward = recursive_H(backward, Motion{backward, s_backward}.now());
+  Eigen::PermutationMatrix<Eigen::Dynamic> reverse(6 + nq);
+  for (int i = 0; i < 6 + nq; ++i) reverse.indices()(i) = i < 6 ? i : 6 + nq - 1 - (i - 6);
+  SPART_EXPECT_NEAR_REL(H_backward, reverse.transpose() * H * reverse, kExactRel, "serial7 numbered backwards");
+}
+
+/// H at fixed sizes (loops bounded at compile time) against the runtime-sized H of the same model.
+template <int N, int NB>
+void expect_fixed_size_inertia_matches(const ModelXd& model, const State& s, const std::string& label) {
+  const auto fixed = resize_model<N, NB>(model);
+  ASSERT_TRUE(fixed.ok()) << label;
+  KinematicsData<double, N, NB> kin;
+  DynamicsData<double, N, NB> dyn;
+  update_kinematics(fixed.value, kin, s.R0, s.r0, VectorN<double, N>(s.qm), s.u0, VectorN<double, N>(s.um));
+  JointSpaceMatrix<double, N> H;
+  generalized_inertia(fixed.value, kin, dyn, H);
+  SPART_EXPECT_NEAR_REL(H, recursive_H(model, Motion{model, s}.now()), kExactRel, label);
+  EXPECT_TRUE(H == H.transpose()) << label;
+}
+
+TEST(DynamicsRoutes, FixedSizeInertiaEqualsRuntimeSized) {
+  std::mt19937 rng(9);
+  const auto model = [&](const char* name) {
+    for (const auto& t : topologies())
+      if (std::string(t.name) == name) return random_tree(t.parents, rng, JointMix::mixed, t.fixed);
+    ADD_FAILURE() << name;
+    return ModelXd(1, 1);
+  };
+  const auto state = [&](const ModelXd& m) { return random_state(rng, m.num_coordinates(), m.num_links()); };
+  const ModelXd serial = model("serial7"), serial_fixed = model("serial_with_fixed_joints"),
+                runs = model("arms_from_base_with_fixed"), tree = model("branched_mid_arm");
+  expect_fixed_size_inertia_matches<7, 7>(serial, state(serial), "serial7");
+  expect_fixed_size_inertia_matches<4, 6>(serial_fixed, state(serial_fixed), "serial_with_fixed_joints");
+  expect_fixed_size_inertia_matches<5, 7>(runs, state(runs), "arms_from_base_with_fixed");
+  expect_fixed_size_inertia_matches<8, 8>(tree, state(tree), "branched_mid_arm");
 }
 
 TEST(DynamicsRoutes, RecursiveConvectiveEqualsNtOfMNdotPlusMdotN) {

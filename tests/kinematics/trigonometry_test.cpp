@@ -3,11 +3,15 @@
 // limits of the reduced range, and the inputs that go to the standard library.
 #include "spart/trigonometry.hpp"
 
+#include <Eigen/Core>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace spart::test {
 namespace {
@@ -27,9 +31,7 @@ struct Worst {
 };
 
 template <class T>
-void check(T x, Worst& w) {
-  T s, c;
-  sin_cos(x, s, c);
+void check(T x, T s, T c, Worst& w) {
   const auto lx = static_cast<long double>(x);
   const double es = ulps(s, std::sin(lx)), ec = ulps(c, std::cos(lx));
   if (!(es <= w.sin)) w.sin = es, w.sin_at = lx;  // NaN is kept as the worst
@@ -52,17 +54,31 @@ void check_range(T max_angle) {
   const int multiples = static_cast<int>(static_cast<long double>(max_angle) / half_pi);  // all of the range
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Worst w;
-  for (int i = 0; i < 100000; ++i) check(static_cast<T>(7.0 * unit(rng)), w);       // joint angles
-  for (int i = 0; i < 100000; ++i) check(static_cast<T>(static_cast<double>(max_angle) * unit(rng)), w);
+  std::vector<T> xs;
+  for (int i = 0; i < 100000; ++i) xs.push_back(static_cast<T>(7.0 * unit(rng)));  // joint angles
+  for (int i = 0; i < 100000; ++i) xs.push_back(static_cast<T>(static_cast<double>(max_angle) * unit(rng)));
   for (int k = -multiples; k <= multiples; ++k) {  // the closest T to k pi/2 and 3 neighbours each side
     T x = static_cast<T>(static_cast<long double>(k) * half_pi);
     for (int j = 0; j < 3; ++j) x = std::nextafter(x, -std::numeric_limits<T>::infinity());
-    for (int j = 0; j < 7; ++j, x = std::nextafter(x, std::numeric_limits<T>::infinity())) check(x, w);
+    for (int j = 0; j < 7; ++j, x = std::nextafter(x, std::numeric_limits<T>::infinity())) xs.push_back(x);
   }
-  for (const T x : {max_angle, -max_angle, std::nextafter(max_angle, T(0)), T(0.785398), T(-0.785398)}) check(x, w);
+  for (const T x : {max_angle, -max_angle, std::nextafter(max_angle, T(0)), T(0.785398), T(-0.785398)}) xs.push_back(x);
+  // one angle at a time, and all of them at once (sin_cos_each: groups of four)
+  Worst w, w_each;
+  for (const T x : xs) {
+    T s, c;
+    sin_cos(x, s, c);
+    check(x, s, c, w);
+  }
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  const Eigen::Map<const Vector> all(xs.data(), static_cast<Eigen::Index>(xs.size()));
+  Vector s_each = Vector::Zero(all.size()), c_each = Vector::Zero(all.size());
+  sin_cos_each(all, s_each, c_each);
+  for (Eigen::Index i = 0; i < all.size(); ++i) check(all(i), s_each(i), c_each(i), w_each);
   EXPECT_LE(w.sin, kMaxUlps) << "sin at " << static_cast<double>(w.sin_at);
   EXPECT_LE(w.cos, kMaxUlps) << "cos at " << static_cast<double>(w.cos_at);
+  EXPECT_LE(w_each.sin, kMaxUlps) << "sin_cos_each: sin at " << static_cast<double>(w_each.sin_at);
+  EXPECT_LE(w_each.cos, kMaxUlps) << "sin_cos_each: cos at " << static_cast<double>(w_each.cos_at);
 }
 
 TEST(SinCos, DoubleWithinOneAndAHalfUlpsUpTo1e5) {
@@ -97,6 +113,52 @@ void check_special() {
 
 TEST(SinCos, SpecialInputsDouble) { check_special<double>(); }
 TEST(SinCos, SpecialInputsFloat) { check_special<float>(); }
+
+template <class T>
+void check_each_equals_one_at_a_time() {
+  // Every length from 0 to 9 (fewer than four, whole groups, a last group that overlaps), fixed
+  // and runtime-sized, each special input in every position among ordinary angles: the same
+  // values as sin_cos one angle at a time (to the bit up to FMA contraction, which the kernel's
+  // two compilations may apply differently: at most 1 ulp apart), NaN where it gives NaN.
+  const T beyond = std::nextafter(detail::SinCosKernel<T>::max_angle, std::numeric_limits<T>::infinity());
+  const T specials[] = {T(-0.0), T(0), std::numeric_limits<T>::denorm_min(), detail::SinCosKernel<T>::tiny / 2,
+                        std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(), beyond, -beyond};
+  for (int n = 0; n <= 9; ++n)
+    for (const T special : specials)
+      for (int at = 0; at < std::max(n, 1); ++at) {
+        using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+        Vector x(n), s = Vector::Zero(n), c = Vector::Zero(n);
+        for (int i = 0; i < n; ++i) x(i) = i == at ? special : T(0.37) * T(i + 1) - T(1.1);
+        sin_cos_each(x, s, c);
+        for (int i = 0; i < n; ++i) {
+          T s1, c1;
+          sin_cos(x(i), s1, c1);
+          const std::string where = "n " + std::to_string(n) + " i " + std::to_string(i) + " x " + std::to_string(x(i));
+          if (std::isnan(s1)) {
+            EXPECT_TRUE(std::isnan(s(i)) && std::isnan(c(i))) << where;
+            continue;
+          }
+          EXPECT_LE(std::abs(s(i) - s1), std::numeric_limits<T>::epsilon() * std::max(T(1), std::abs(s1))) << where;
+          EXPECT_LE(std::abs(c(i) - c1), std::numeric_limits<T>::epsilon() * std::max(T(1), std::abs(c1))) << where;
+          if (i == at && x(i) == T(0)) {  // sin(-0) = -0 and sin(0) = 0, cos = 1, exactly
+            EXPECT_EQ(std::signbit(s(i)), std::signbit(x(i))) << where;
+            EXPECT_EQ(c(i), T(1)) << where;
+          }
+        }
+      }
+  Eigen::Matrix<T, 7, 1> x7, s7 = Eigen::Matrix<T, 7, 1>::Zero(), c7 = s7;  // a fixed size, as in forward kinematics
+  for (int i = 0; i < 7; ++i) x7(i) = T(0.9) * T(i) - T(2.5);
+  sin_cos_each(x7, s7, c7);
+  for (int i = 0; i < 7; ++i) {
+    T s1, c1;
+    sin_cos(x7(i), s1, c1);
+    EXPECT_LE(std::abs(s7(i) - s1), std::numeric_limits<T>::epsilon()) << i;
+    EXPECT_LE(std::abs(c7(i) - c1), std::numeric_limits<T>::epsilon()) << i;
+  }
+}
+
+TEST(SinCos, EachEqualsOneAtATimeDouble) { check_each_equals_one_at_a_time<double>(); }
+TEST(SinCos, EachEqualsOneAtATimeFloat) { check_each_equals_one_at_a_time<float>(); }
 
 TEST(SinCos, OtherScalarsUseTheStandardLibrary) {
   long double s, c;

@@ -27,10 +27,13 @@ struct DynamicsData {
   Array<Vector6<Scalar>, NBodies> motion{};
   /// Its time derivative, Omega_i p_i (the axis turns with the link).
   Array<Vector6<Scalar>, NBodies> motion_rate{};
-  /// H and C: p_i carried rigidly to the base CoM r0, [omega; v + omega x (r0 - r_i)], and (C)
-  /// the rate of that carried column, [Omega_i p_i angular; its linear rate at r0].
+  /// C: p_i carried rigidly to the base CoM r0, [omega; v + omega x (r0 - r_i)], and the rate
+  /// of that carried column, [Omega_i p_i angular; its linear rate at r0].
   Array<Vector6<Scalar>, NBodies> motion_at_base{};
   Array<Vector6<Scalar>, NBodies> motion_rate_at_base{};
+  /// H: the same carried p, one row per coordinate (row c: the joint of coordinate c), so that
+  /// the entries of a run of joints are one matrix-vector product (generalized_inertia).
+  Eigen::Matrix<Scalar, N, 6> joint_motion_at_base;
   /// Inverse dynamics: wrench the body's joint transmits (about its CoM). Forward dynamics:
   /// articulated bias wrench.
   Array<Vector6<Scalar>, NBodies> wrench{};
@@ -50,12 +53,13 @@ struct DynamicsData {
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
   DynamicsData() {
-    if constexpr (NB != Dynamic) resize(NBodies);
+    if constexpr (NB != Dynamic) resize(NBodies, N);
   }
   /// Sized for the model (allocates only when the model is Dynamic).
-  explicit DynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies()); }
+  explicit DynamicsData(const Model<Scalar, N, NB>& model) { resize(model.num_bodies(), model.num_coordinates()); }
 
-  void resize(int num_bodies) {
+  void resize(int num_bodies, int num_coordinates) {
+    joint_motion_at_base.setZero(num_coordinates, 6);
     detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);

@@ -6,46 +6,120 @@
 
 namespace spart {
 
-/// Blocks of H = [H0 H0m; H0m^T Hm] (Eq. 44) for u = [u0; um]:
-///   H0 = P0^T M~_0 P0,  H0m(:, j) = P0^T B_j0^T M~_j p_j,  Hm(i, j) = p_i^T B_ji^T M~_j p_j
-/// for i on the path from j to the base (zero otherwise). Column j's wrench F_j = M~_j p_j is
-/// formed about r_j and shifted once to the base CoM r0; every p_i is carried once to r0 too,
-/// so that Hm(i, j) = (B_i0 p_i)^T (B_j0^T F_j) is one dot product (a rigid shift keeps the
-/// power p^T F): O(n) shifts and n * depth dot products, no walk. The diagonal p_j^T F_j stays
-/// about r_j: a joint that moves no inertia gets exactly 0 there (and F_j = 0 exactly, so
-/// its whole column is 0), which the Cholesky route reports as singular.
-/// Fills dyn.composite, dyn.motion and dyn.motion_at_base. Needs forward_kinematics and
-/// link_inertias. H0 is 6x6, H0m 6 x n, Hm n x n (Dynamic outputs are resized if needed).
-template <class Scalar, int N, int NB, class D0, class D0m, class Dm>
-void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                         DynamicsData<Scalar, N, NB>& dyn, D0&& H0,
-                         D0m&& H0m, Dm&& Hm) noexcept {
+namespace detail {
+/// How the coordinates lie on the tree, for the entries of H between joints: `serial`, one arm
+/// (every body's parent the body before it, coordinates in body order, fixed joints allowed);
+/// `runs_from_base`, serial arms that each branch off the base, coordinates numbered arm by
+/// arm; `tree`, anything else. Integer work only, O(n).
+enum class CoordinateLayout { serial, runs_from_base, tree };
+
+template <class Scalar, int N, int NB>
+CoordinateLayout coordinate_layout(const Model<Scalar, N, NB>& model) noexcept {
+  bool branched = false;
+  int seen = 0;
+  for (int j = 1; j < model.num_bodies(); ++j) {
+    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(j)];
+    if (b.parent != j - 1 && b.parent != 0) return CoordinateLayout::tree;
+    if (b.coordinate >= 0 && b.coordinate != seen++) return CoordinateLayout::tree;
+    branched = branched || (j > 1 && b.parent == 0);
+  }
+  return branched ? CoordinateLayout::runs_from_base : CoordinateLayout::serial;
+}
+
+/// Hm above the diagonal for `runs_from_base`: column c's rows are the coordinates of its arm
+/// before c, one product over that run; the rest of the column is 0.
+template <class Scalar, int N, int NB, class DP, class D0m, class Dm>
+SPART_NEVER_INLINE void upper_entries_by_runs(const Model<Scalar, N, NB>& model, const DP& P, const D0m& F0,
+                                              Dm& Hm) noexcept {
+  for (int c = 1; c < model.num_coordinates(); ++c) Hm.col(c).head(c).setZero();
+  int first = 0, seen = 0;  // the arm's first coordinate, the coordinates before body j
+  for (int j = 1; j < model.num_bodies(); ++j) {
+    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(j)];
+    if (b.parent == 0) first = seen;
+    if (b.coordinate < 0) continue;
+    const int c = b.coordinate;
+    if (c > first) Hm.col(c).segment(first, c - first).noalias() = P.middleRows(first, c - first).lazyProduct(F0.col(c));
+    ++seen;
+  }
+}
+
+/// Hm off the diagonal on any tree: each ancestor i of j found by walking the parents,
+/// Hm(i, j) = Hm(j, i) = P.row(i) F0(:, j); 0 between joints on different branches.
+template <class Scalar, int N, int NB, class DP, class D0m, class Dm>
+SPART_NEVER_INLINE void off_diagonal_entries_by_walk(const Model<Scalar, N, NB>& model, const DP& P, const D0m& F0,
+                                                     Dm& Hm) noexcept {
   const int nq = model.num_coordinates();
-  if constexpr (detail::Plain<D0m>::ColsAtCompileTime == Dynamic) H0m.derived().resize(6, nq);
-  if constexpr (detail::Plain<Dm>::RowsAtCompileTime == Dynamic || detail::Plain<Dm>::ColsAtCompileTime == Dynamic) Hm.derived().resize(nq, nq);
-  composite_inertias(model, kin, dyn);
-  Hm.setZero();  // joints on different branches do not couple
-  const Matrix3<Scalar>& R0 = kin.R[0];
-  base_inertia_to(R0, dyn.composite[0], H0);
+  for (int c = 0; c < nq; ++c)
+    for (int r = 0; r < nq; ++r)
+      if (r != c) Hm(r, c) = Scalar(0);
   for (int j = 1; j < model.num_bodies(); ++j) {
     const auto kj = static_cast<std::size_t>(j);
     const int cj = model.bodies[kj].coordinate;
+    if (cj < 0) continue;
+    for (int i = model.bodies[kj].parent; i > 0; i = model.bodies[static_cast<std::size_t>(i)].parent) {
+      const int ci = model.bodies[static_cast<std::size_t>(i)].coordinate;
+      if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = P.row(ci).dot(F0.col(cj));
+    }
+  }
+}
+}  // namespace detail
+
+/// Blocks of H = [H0 H0m; H0m^T Hm] (Eq. 44) for u = [u0; um]:
+///   H0 = P0^T M~_0 P0,  H0m(:, j) = P0^T B_j0^T M~_j p_j,  Hm(i, j) = p_i^T B_ji^T M~_j p_j
+/// for i on the path from j to the base (zero otherwise). Column j's wrench F_j = M~_j p_j is
+/// formed about r_j and shifted once to the base CoM r0; every p_i is carried once to r0 too
+/// (row i of dyn.joint_motion_at_base), so that Hm(i, j) = (B_i0 p_i)^T (B_j0^T F_j): a rigid
+/// shift keeps the power p^T F. O(n) shifts and n * depth products, no walk of wrenches. On one
+/// serial arm (or arms that each branch off the base) the joints on j's path are the
+/// coordinates just before j, and those entries are one matrix-vector product over that run of
+/// rows; on any other tree each ancestor is found by walking the parents. The diagonal
+/// p_j^T F_j stays about r_j: a joint that moves no inertia gets exactly 0 there (and F_j = 0
+/// exactly, so its whole column is 0), which the Cholesky route reports as singular.
+/// Fills dyn.composite, dyn.motion and dyn.joint_motion_at_base. Needs forward_kinematics and
+/// link_inertias. H0 is 6x6, H0m 6 x n, Hm n x n (Dynamic outputs are resized if needed).
+/// (Inlined: called out of line with H's blocks, every access went through the caller's block
+/// objects, about 8 of the 180 ns of this call on the 7-joint chain.)
+template <class Scalar, int N, int NB, class D0, class D0m, class Dm>
+SPART_ALWAYS_INLINE void generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                             DynamicsData<Scalar, N, NB>& dyn, D0&& H0, D0m&& H0m, Dm&& Hm) noexcept {
+  // (N when fixed: the loops over coordinates below then have their bounds at compile time)
+  const int nq = N == Dynamic ? model.num_coordinates() : N;
+  if constexpr (detail::Plain<D0m>::ColsAtCompileTime == Dynamic) H0m.derived().resize(6, nq);
+  if constexpr (detail::Plain<Dm>::RowsAtCompileTime == Dynamic || detail::Plain<Dm>::ColsAtCompileTime == Dynamic) Hm.derived().resize(nq, nq);
+  composite_inertias(model, kin, dyn);
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  base_inertia_to(R0, dyn.composite[0], H0);
+  auto& P = dyn.joint_motion_at_base;
+  // F_j about r_j (the diagonal) and at r0 (H0m's column, turned by R0^T at the end), p_j at
+  // r0. `off_chain` stays 0 on one serial arm of moving joints (parent j - 1, coordinate j - 1).
+  int off_chain = 0;
+  for (int j = 1; j < model.num_bodies(); ++j) {
+    const auto kj = static_cast<std::size_t>(j);
+    const int cj = model.bodies[kj].coordinate;
+    off_chain |= (model.bodies[kj].parent - (j - 1)) | (cj - (j - 1));
     if (cj < 0) continue;
     const Vector6<Scalar>& p = dyn.motion[kj];
     Vector6<Scalar> F;
     dyn.composite[kj].apply_to(p, F);
     Hm(cj, cj) = detail::dot6(p, F);
-    // carry p_j and F_j to r0
     const Vector3<Scalar> d = kin.r[kj] - kin.r[0];
-    dyn.motion_at_base[kj] = shift_twist(p, -d);
-    const Vector6<Scalar> F0 = shift_wrench(F, d);
-    for (int i = model.bodies[kj].parent; i > 0; i = model.bodies[static_cast<std::size_t>(i)].parent) {
-      const auto ki = static_cast<std::size_t>(i);
-      const int ci = model.bodies[ki].coordinate;
-      if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = detail::dot6(dyn.motion_at_base[ki], F0);
-    }
-    detail::multiply_to(R0.transpose(), F0.template head<3>(), H0m.col(cj).template head<3>());
-    H0m.col(cj).template tail<3>() = F0.template tail<3>();
+    const Vector6<Scalar> p0 = shift_twist(p, -d), F0 = shift_wrench(F, d);
+    for (int c = 0; c < 6; ++c) P(cj, c) = p0(c);
+    for (int c = 0; c < 6; ++c) H0m(c, cj) = F0(c);
+  }
+  const detail::CoordinateLayout layout = off_chain == 0 ? detail::CoordinateLayout::serial : detail::coordinate_layout(model);
+  if (layout == detail::CoordinateLayout::tree) {
+    detail::off_diagonal_entries_by_walk(model, P, H0m, Hm);
+  } else {
+    if (layout == detail::CoordinateLayout::serial)
+      for (int c = 1; c < nq; ++c) Hm.col(c).head(c).noalias() = P.topRows(c).lazyProduct(H0m.col(c));
+    else
+      detail::upper_entries_by_runs(model, P, H0m, Hm);
+    Hm.template triangularView<Eigen::StrictlyLower>() = Hm.transpose();  // reads only above the diagonal
+  }
+  for (int c = 0; c < nq; ++c) {
+    const Vector3<Scalar> top = H0m.col(c).template head<3>();
+    detail::multiply_to(R0.transpose(), top, H0m.col(c).template head<3>());
   }
 }
 

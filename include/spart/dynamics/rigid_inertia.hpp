@@ -34,9 +34,11 @@ struct RigidInertia {
     const Scalar trace_term = other.first_moment.dot(offset) + h_new.dot(offset);
     // entry by entry, each written once (no read-modify-write passes over the 3x3)
     for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r)
-        rotational(r, c) += other.rotational(r, c) - offset(r) * other.first_moment(c) - h_new(r) * offset(c) +
-                            (r == c ? trace_term : Scalar(0));
+      for (int r = 0; r < 3; ++r) {
+        Scalar v = other.rotational(r, c) - offset(r) * other.first_moment(c) - h_new(r) * offset(c);
+        if (r == c) v += trace_term;  // (not "+ 0" off the diagonal: an addition the compiler must keep)
+        rotational(r, c) += v;
+      }
     first_moment += h_new;
     mass += other.mass;
   }

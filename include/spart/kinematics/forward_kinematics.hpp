@@ -35,12 +35,9 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
   data.R[0] = R0;
   data.r[0] = r0;
   const int nb = model.num_bodies();
-  // the angles first, each independent of the others (a pass that overlaps in the pipeline,
-  // where inside the outward pass each would wait for its parent's pose)
-  for (int i = 1; i < nb; ++i) {
-    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(i)];
-    if (b.joint == JointType::revolute) sin_cos(qm(b.coordinate), data.joint_sin(b.coordinate), data.joint_cos(b.coordinate));
-  }
+  // the angles first, each independent of the others and four at a time (inside the outward
+  // pass each would wait for its parent's pose); a prismatic joint's are computed and unused
+  sin_cos_each(qm, data.joint_sin, data.joint_cos);
   for (int i = 1; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Body<Scalar>& b = model.bodies[k];

@@ -11,8 +11,8 @@ namespace spart {
 /// Twist-propagation vector p_i of body i's joint (SPART pm(:,i), Eq. 11), into p: the twist of
 /// body i per unit joint rate. Revolute [e; e x g], prismatic [0; e], fixed 0.
 template <class Scalar, int N, int NB, class Out>
-void joint_twist_vector_to(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& data, int i,
-                           Out&& p) noexcept {
+SPART_ALWAYS_INLINE void joint_twist_vector_to(const Model<Scalar, N, NB>& model,
+                                               const KinematicsData<Scalar, N, NB>& data, int i, Out&& p) noexcept {
   const auto k = static_cast<std::size_t>(i);
   switch (model.bodies[k].joint) {
     case JointType::revolute:
