@@ -139,11 +139,11 @@ SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept
 template <class DerivedX, class DerivedS, class DerivedC>
 void sin_cos_each(const Eigen::MatrixBase<DerivedX>& x, const Eigen::MatrixBase<DerivedS>& s_out,
                   const Eigen::MatrixBase<DerivedC>& c_out) noexcept {
-  using Scalar = typename DerivedX::Scalar;
   auto& s = const_cast<Eigen::MatrixBase<DerivedS>&>(s_out);  // Eigen's idiom for writable blocks
   auto& c = const_cast<Eigen::MatrixBase<DerivedC>&>(c_out);
   const Eigen::Index n = x.size();
 #ifdef EIGEN_VECTORIZE
+  using Scalar = typename DerivedX::Scalar;
   if constexpr (detail::sin_cos_kernel_usable && (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>)) {
     using K = detail::SinCosKernel<Scalar>;
     // groups of four, the last one moved back to end at n (its overlap is computed twice, to
