@@ -135,19 +135,21 @@ SPART_ALWAYS_INLINE void sin_cos(const Scalar& x, Scalar& s, Scalar& c) noexcept
 /// kinematics): sin_cos's kernel on four angles at a time, written as a loop the compiler
 /// vectorizes (the same operations, so the same accuracy: tests/kinematics/trigonometry_test.cpp).
 /// A group with an angle beyond the kernel's range (or NaN) goes to sin_cos angle by angle;
-/// so do fewer than four angles, and every angle where Eigen does not vectorize.
+/// so do fewer than four angles, and every angle in builds without SIMD (EIGEN_VECTORIZE
+/// unset: Cortex-M). x, s and c have the same size; s and c must not overlap x.
 template <class DerivedX, class DerivedS, class DerivedC>
 void sin_cos_each(const Eigen::MatrixBase<DerivedX>& x, const Eigen::MatrixBase<DerivedS>& s_out,
                   const Eigen::MatrixBase<DerivedC>& c_out) noexcept {
   auto& s = const_cast<Eigen::MatrixBase<DerivedS>&>(s_out);  // Eigen's idiom for writable blocks
   auto& c = const_cast<Eigen::MatrixBase<DerivedC>&>(c_out);
   const Eigen::Index n = x.size();
+  eigen_assert(s.size() == n && c.size() == n);
 #ifdef EIGEN_VECTORIZE
   using Scalar = typename DerivedX::Scalar;
   if constexpr (detail::sin_cos_kernel_usable && (std::is_same_v<Scalar, double> || std::is_same_v<Scalar, float>)) {
     using K = detail::SinCosKernel<Scalar>;
-    // groups of four, the last one moved back to end at n (its overlap is computed twice, to
-    // the same values)
+    // groups of four, the last one moved back to end at n (its overlap with the group before is
+    // computed again by the same kernel)
     for (Eigen::Index start = 0; n >= 4 && start < n; start += 4) {
       if (start + 4 > n) start = n - 4;
       bool in_range = true;

@@ -138,8 +138,12 @@ void check_each_equals_one_at_a_time() {
             EXPECT_TRUE(std::isnan(s(i)) && std::isnan(c(i))) << where;
             continue;
           }
-          EXPECT_LE(std::abs(s(i) - s1), std::numeric_limits<T>::epsilon() * std::max(T(1), std::abs(s1))) << where;
-          EXPECT_LE(std::abs(c(i) - c1), std::numeric_limits<T>::epsilon() * std::max(T(1), std::abs(c1))) << where;
+          EXPECT_LE(ulps(s(i), static_cast<long double>(s1)), 1.0) << where;
+          EXPECT_LE(ulps(c(i), static_cast<long double>(c1)), 1.0) << where;
+          if (std::abs(x(i)) < detail::SinCosKernel<T>::tiny) {  // sin x = x and cos x = 1 exactly
+            EXPECT_EQ(s(i), x(i)) << where;
+            EXPECT_EQ(c(i), T(1)) << where;
+          }
           if (i == at && x(i) == T(0)) {  // sin(-0) = -0 and sin(0) = 0, cos = 1, exactly
             EXPECT_EQ(std::signbit(s(i)), std::signbit(x(i))) << where;
             EXPECT_EQ(c(i), T(1)) << where;
@@ -152,8 +156,8 @@ void check_each_equals_one_at_a_time() {
   for (int i = 0; i < 7; ++i) {
     T s1, c1;
     sin_cos(x7(i), s1, c1);
-    EXPECT_LE(std::abs(s7(i) - s1), std::numeric_limits<T>::epsilon()) << i;
-    EXPECT_LE(std::abs(c7(i) - c1), std::numeric_limits<T>::epsilon()) << i;
+    EXPECT_LE(ulps(s7(i), static_cast<long double>(s1)), 1.0) << i;
+    EXPECT_LE(ulps(c7(i), static_cast<long double>(c1)), 1.0) << i;
   }
 }
 

@@ -16,6 +16,15 @@ TEST(NoAllocation, RuntimeSizedModelAllocatesOnlyWhenBuilt) {
   EXPECT_EQ(run_dynamics(model, q, q, q), 0);
 }
 
+TEST(NoAllocation, RuntimeSizedArmsOnTheBase) {  // H's entries arm by arm (runs_from_base)
+  std::mt19937 rng(7);
+  const ModelXd model = random_tree({0, 1, 2, 0, 4, 5}, rng);
+  ASSERT_EQ(detail::coordinate_layout(model), detail::CoordinateLayout::runs_from_base);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.num_coordinates(), 0.3);
+  EXPECT_EQ(run_kinematics(model, q, q, q), 0);
+  EXPECT_EQ(run_dynamics(model, q, q, q), 0);
+}
+
 TEST(NoAllocation, RuntimeSizedLongChainDynamics) {  // H of 46 x 46: Eigen's blocked Cholesky
   std::mt19937 rng(8);
   std::vector<int> parents(40);

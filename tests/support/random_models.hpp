@@ -105,7 +105,7 @@ inline std::vector<Topology> topologies() {
       {"branched_at_base", {0, 1, 2, 0, 4, 5}, {}},
       {"branched_mid_arm", {0, 1, 2, 3, 2, 5, 6, 3}, {}},  // arms start on links 2 and 3
       {"with_fixed_joints", {0, 1, 2, 3, 4, 2, 6}, {1, 5}},
-      {"serial_with_fixed_joints", {0, 1, 2, 3, 4, 5}, {3, 6}},           // a fixed tool at the tip
+      {"serial_with_fixed_joints", {0, 1, 2, 3, 4, 5}, {3, 6}},           // fixed mid-arm and at the tip
       {"arms_from_base_with_fixed", {0, 1, 2, 0, 4, 5, 0}, {1, 6}},      // three arms on the base
   };
 }

@@ -27,9 +27,10 @@ CoordinateLayout coordinate_layout(const Model<Scalar, N, NB>& model) noexcept {
 }
 
 /// Hm above the diagonal for `runs_from_base`: column c's rows are the coordinates of its arm
-/// before c, one product over that run; the rest of the column is 0.
+/// before c, one product of those rows of p_at_base (each p at r0) with F_at_base's column c
+/// (F_c at r0); the rest of the column is 0.
 template <class Scalar, int N, int NB, class DP, class D0m, class Dm>
-SPART_NEVER_INLINE void upper_entries_by_runs(const Model<Scalar, N, NB>& model, const DP& P, const D0m& F0,
+SPART_NEVER_INLINE void upper_entries_by_runs(const Model<Scalar, N, NB>& model, const DP& p_at_base, const D0m& F_at_base,
                                               Dm& Hm) noexcept {
   for (int c = 1; c < model.num_coordinates(); ++c) Hm.col(c).head(c).setZero();
   int first = 0, seen = 0;  // the arm's first coordinate, the coordinates before body j
@@ -38,15 +39,16 @@ SPART_NEVER_INLINE void upper_entries_by_runs(const Model<Scalar, N, NB>& model,
     if (b.parent == 0) first = seen;
     if (b.coordinate < 0) continue;
     const int c = b.coordinate;
-    if (c > first) Hm.col(c).segment(first, c - first).noalias() = P.middleRows(first, c - first).lazyProduct(F0.col(c));
+    if (c > first)
+      Hm.col(c).segment(first, c - first).noalias() = p_at_base.middleRows(first, c - first).lazyProduct(F_at_base.col(c));
     ++seen;
   }
 }
 
 /// Hm off the diagonal on any tree: each ancestor i of j found by walking the parents,
-/// Hm(i, j) = Hm(j, i) = P.row(i) F0(:, j); 0 between joints on different branches.
+/// Hm(i, j) = Hm(j, i) = p_at_base.row(i) F_at_base(:, j); 0 between joints on different branches.
 template <class Scalar, int N, int NB, class DP, class D0m, class Dm>
-SPART_NEVER_INLINE void off_diagonal_entries_by_walk(const Model<Scalar, N, NB>& model, const DP& P, const D0m& F0,
+SPART_NEVER_INLINE void off_diagonal_entries_by_walk(const Model<Scalar, N, NB>& model, const DP& p_at_base, const D0m& F_at_base,
                                                      Dm& Hm) noexcept {
   const int nq = model.num_coordinates();
   for (int c = 0; c < nq; ++c)
@@ -58,7 +60,7 @@ SPART_NEVER_INLINE void off_diagonal_entries_by_walk(const Model<Scalar, N, NB>&
     if (cj < 0) continue;
     for (int i = model.bodies[kj].parent; i > 0; i = model.bodies[static_cast<std::size_t>(i)].parent) {
       const int ci = model.bodies[static_cast<std::size_t>(i)].coordinate;
-      if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = P.row(ci).dot(F0.col(cj));
+      if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = p_at_base.row(ci).dot(F_at_base.col(cj));
     }
   }
 }
@@ -89,7 +91,7 @@ SPART_ALWAYS_INLINE void generalized_inertia(const Model<Scalar, N, NB>& model, 
   composite_inertias(model, kin, dyn);
   const Matrix3<Scalar>& R0 = kin.R[0];
   base_inertia_to(R0, dyn.composite[0], H0);
-  auto& P = dyn.joint_motion_at_base;
+  auto& p_at_base = dyn.joint_motion_at_base;  // row c: coordinate c's p at r0
   // F_j about r_j (the diagonal) and at r0 (H0m's column, turned by R0^T at the end), p_j at
   // r0. `off_chain` stays 0 on one serial arm of moving joints (parent j - 1, coordinate j - 1).
   int off_chain = 0;
@@ -104,17 +106,18 @@ SPART_ALWAYS_INLINE void generalized_inertia(const Model<Scalar, N, NB>& model, 
     Hm(cj, cj) = detail::dot6(p, F);
     const Vector3<Scalar> d = kin.r[kj] - kin.r[0];
     const Vector6<Scalar> p0 = shift_twist(p, -d), F0 = shift_wrench(F, d);
-    for (int c = 0; c < 6; ++c) P(cj, c) = p0(c);
+    for (int c = 0; c < 6; ++c) p_at_base(cj, c) = p0(c);
     for (int c = 0; c < 6; ++c) H0m(c, cj) = F0(c);
   }
   const detail::CoordinateLayout layout = off_chain == 0 ? detail::CoordinateLayout::serial : detail::coordinate_layout(model);
   if (layout == detail::CoordinateLayout::tree) {
-    detail::off_diagonal_entries_by_walk(model, P, H0m, Hm);
+    detail::off_diagonal_entries_by_walk(model, p_at_base, H0m, Hm);
   } else {
     if (layout == detail::CoordinateLayout::serial)
-      for (int c = 1; c < nq; ++c) Hm.col(c).head(c).noalias() = P.topRows(c).lazyProduct(H0m.col(c));
+      // (upper_entries_by_runs with one run from coordinate 0, written out: bounds at compile time)
+      for (int c = 1; c < nq; ++c) Hm.col(c).head(c).noalias() = p_at_base.topRows(c).lazyProduct(H0m.col(c));
     else
-      detail::upper_entries_by_runs(model, P, H0m, Hm);
+      detail::upper_entries_by_runs(model, p_at_base, H0m, Hm);
     Hm.template triangularView<Eigen::StrictlyLower>() = Hm.transpose();  // reads only above the diagonal
   }
   for (int c = 0; c < nq; ++c) {

@@ -37,7 +37,10 @@ void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar
   const int nb = model.num_bodies();
   // the angles first, each independent of the others and four at a time (inside the outward
   // pass each would wait for its parent's pose); a prismatic joint's are computed and unused
-  sin_cos_each(qm, data.joint_sin, data.joint_cos);
+  if constexpr (DerivedQ::SizeAtCompileTime == Dynamic)
+    sin_cos_each(qm.head(model.num_coordinates()), data.joint_sin, data.joint_cos);
+  else
+    sin_cos_each(qm, data.joint_sin, data.joint_cos);
   for (int i = 1; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Body<Scalar>& b = model.bodies[k];

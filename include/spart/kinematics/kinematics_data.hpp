@@ -22,7 +22,8 @@ struct KinematicsData {
   Array<Vector6<Scalar>, NBodies> twist_rate{};  ///< time derivative of the twist [t0dot, tLdot]
   Array<Matrix3<Scalar>, NBodies> inertia{};  ///< inertia about the CoM, inertial frame [I0, Im]
   VectorN<Scalar, N> joint_rates;             ///< the um given to velocities() [um]
-  /// cos and sin of each revolute joint's angle (by coordinate), from forward_kinematics
+  /// cos and sin of each coordinate (a revolute joint's angle; unused for a prismatic one),
+  /// from forward_kinematics
   VectorN<Scalar, N> joint_cos, joint_sin;
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
