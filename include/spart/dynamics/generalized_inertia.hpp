@@ -93,7 +93,8 @@ SPART_ALWAYS_INLINE void generalized_inertia(const Model<Scalar, N, NB>& model, 
   base_inertia_to(R0, dyn.composite[0], H0);
   auto& p_at_base = dyn.joint_motion_at_base;  // row c: coordinate c's p at r0
   // F_j about r_j (the diagonal) and at r0 (H0m's column, turned by R0^T at the end), p_j at
-  // r0. `off_chain` stays 0 on one serial arm of moving joints (parent j - 1, coordinate j - 1).
+  // r0. `off_chain` stays 0 on one serial arm of moving joints (parent j - 1, coordinate j - 1):
+  // coordinate_layout's answer for that case without its pass (29 of H's ~2,700 instructions).
   int off_chain = 0;
   for (int j = 1; j < model.num_bodies(); ++j) {
     const auto kj = static_cast<std::size_t>(j);
