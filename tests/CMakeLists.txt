@@ -31,7 +31,7 @@ macro(spart_test_group name)
   set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
   list(APPEND spart_test_sources ${ARGN})
 endmacro()
-spart_test_group(kinematics attitude_test.cpp model/validate_test.cpp model/dh_test.cpp
+spart_test_group(kinematics attitude_test.cpp model/validate_test.cpp model/dh_test.cpp model/body_shape_test.cpp
   kinematics/reference_test.cpp kinematics/independent_test.cpp kinematics/tree_test.cpp
   kinematics/trigonometry_test.cpp
   io/robot_json_test.cpp bench/chain_test.cpp)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "spart/config.hpp"
+#include "spart/model/body_shape.hpp"  // detail::coordinate_axis
 
 #include <Eigen/Geometry>
 
@@ -47,14 +48,12 @@ SPART_ALWAYS_INLINE void multiply_to(const Eigen::MatrixBase<DerivedA>& A, const
 #endif
 }
 
-/// out = A S A^T for a 3x3 A and a symmetric 3x3 S (an inertia turned into another frame), into
-/// the top-left 3x3 of `out`: the six entries on and above the diagonal once each, written
-/// out (no loop left for -O2 to keep), and mirrored, so that out is symmetric to the last bit.
-template <class DerivedA, class DerivedS, class Out>
-SPART_ALWAYS_INLINE void rotate_symmetric_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedS>& S,
-                                             Out&& out) noexcept {
-  Matrix3<typename DerivedA::Scalar> AS;
-  multiply_to(A, S, AS);
+/// out = (A S) A^T given AS = A S for a symmetric S, into the top-left 3x3 of `out`: the six
+/// entries on and above the diagonal once each, written out (no loop left for -O2 to keep), and
+/// mirrored, so that out is symmetric to the last bit.
+template <class DerivedA, class Out>
+SPART_ALWAYS_INLINE void symmetric_product_to(const Matrix3<typename DerivedA::Scalar>& AS, const Eigen::MatrixBase<DerivedA>& A,
+                                              Out&& out) noexcept {
   const auto entry = [&](int r, int c) { return AS(r, 0) * A(c, 0) + AS(r, 1) * A(c, 1) + AS(r, 2) * A(c, 2); };
   out(0, 0) = entry(0, 0);
   out(1, 1) = entry(1, 1);
@@ -62,6 +61,26 @@ SPART_ALWAYS_INLINE void rotate_symmetric_to(const Eigen::MatrixBase<DerivedA>& 
   out(0, 1) = out(1, 0) = entry(0, 1);
   out(0, 2) = out(2, 0) = entry(0, 2);
   out(1, 2) = out(2, 1) = entry(1, 2);
+}
+
+/// out = A S A^T for a 3x3 A and a symmetric 3x3 S (an inertia turned into another frame),
+/// symmetric to the last bit (symmetric_product_to).
+template <class DerivedA, class DerivedS, class Out>
+SPART_ALWAYS_INLINE void rotate_symmetric_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedS>& S,
+                                             Out&& out) noexcept {
+  Matrix3<typename DerivedA::Scalar> AS;
+  multiply_to(A, S, AS);
+  symmetric_product_to(AS, A, out);
+}
+
+/// rotate_symmetric_to for a diagonal S (an inertia about its principal axes): A S is A's
+/// columns scaled, 9 products instead of 27.
+template <class DerivedA, class DerivedS, class Out>
+SPART_ALWAYS_INLINE void rotate_diagonal_to(const Eigen::MatrixBase<DerivedA>& A, const Eigen::MatrixBase<DerivedS>& S,
+                                            Out&& out) noexcept {
+  Matrix3<typename DerivedA::Scalar> AS;
+  for (int c = 0; c < 3; ++c) AS.col(c) = A.col(c) * S(c, c);
+  symmetric_product_to(AS, A, out);
 }
 
 /// a . b for 6-vectors, one coefficient at a time: the partner of assign_cross and apply_to,
@@ -80,31 +99,27 @@ Matrix3<Scalar> axis_angle_rotation(const Vector3<Scalar>& axis, Scalar angle) n
 }
 
 namespace detail {
-/// Which coordinate axis a unit vector is: 0, 1, 2 for +x, +y, +z, 3, 4, 5 for -x, -y, -z,
-/// -1 for any other direction (exact comparison: only the axes a model states as such).
-template <class Scalar>
-int coordinate_axis(const Vector3<Scalar>& v) noexcept {
-  for (int a = 0; a < 3; ++a) {
-    const int i = (a + 1) % 3, j = (a + 2) % 3;
-    if (v(i) == Scalar(0) && v(j) == Scalar(0)) {
-      if (v(a) == Scalar(1)) return a;
-      if (v(a) == Scalar(-1)) return a + 3;
-      return -1;
-    }
-  }
-  return -1;
-}
-}  // namespace detail
-
-namespace detail {
 /// out = A * (rotation by c = cos, s = sin about coordinate axis a): e_i -> c e_i + s e_j,
-/// e_j -> c e_j - s e_i with (a, i, j) cyclic; column a stays.
+/// e_j -> c e_j - s e_i with (a, i, j) cyclic; column a stays. (Inlined: forward kinematics
+/// calls it for the joint frames too, and out of line it cost 10 instructions a body.)
 template <int a, class Scalar>
-void turn_columns(const Matrix3<Scalar>& A, Scalar c, Scalar s, Matrix3<Scalar>& out) noexcept {
+SPART_ALWAYS_INLINE void turn_columns(const Matrix3<Scalar>& A, Scalar c, Scalar s, Matrix3<Scalar>& out) noexcept {
   constexpr int i = (a + 1) % 3, j = (a + 2) % 3;
   out.col(a) = A.col(a);
   out.col(i) = c * A.col(i) + s * A.col(j);
   out.col(j) = c * A.col(j) - s * A.col(i);
+}
+
+/// out = A * (rotation about signed coordinate axis `which`, 0..5 as from coordinate_axis).
+template <class Scalar>
+SPART_ALWAYS_INLINE void turn_about_coordinate_axis(const Matrix3<Scalar>& A, int which, Scalar c, Scalar s,
+                                                    Matrix3<Scalar>& out) noexcept {
+  if (which >= 3) s = -s;
+  switch (which % 3) {
+    case 0: turn_columns<0>(A, c, s, out); break;
+    case 1: turn_columns<1>(A, c, s, out); break;
+    default: turn_columns<2>(A, c, s, out); break;
+  }
 }
 }  // namespace detail
 
@@ -123,12 +138,7 @@ void multiply_by_axis_rotation(const Matrix3<Scalar>& A, const Vector3<Scalar>& 
     detail::multiply_to(A, rotation, out);
     return;
   }
-  if (which >= 3) s = -s;
-  switch (which % 3) {
-    case 0: detail::turn_columns<0>(A, c, s, out); break;
-    case 1: detail::turn_columns<1>(A, c, s, out); break;
-    default: detail::turn_columns<2>(A, c, s, out); break;
-  }
+  detail::turn_about_coordinate_axis(A, which, c, s, out);
 }
 
 /// A twist [omega; v_a] given at point a, re-expressed at point b (SPART's B_ba t, Eq. 10):

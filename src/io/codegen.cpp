@@ -139,7 +139,7 @@ Loaded<std::string> generate_model_header(const NamedModel& named, const std::st
     << "  Model<Scalar> m;\n";
   for (int i = 0; i <= nb; ++i) {
     const Body<double>& b = m.body(i);
-    const std::string v = "  {\n    spart::Body<Scalar>& b = m.body(" + std::to_string(i) + ");  // " +
+    const std::string v = "  {\n    spart::Body<Scalar>& b = m.edit_body(" + std::to_string(i) + ");  // " +
                           comment(named.body_names[static_cast<std::size_t>(i)]) + "\n";
     h << v;
     if (i > 0) {
@@ -159,7 +159,7 @@ Loaded<std::string> generate_model_header(const NamedModel& named, const std::st
     h << "    b.mass = s(" << exact(b.mass) << ");\n"
       << "    b.inertia << " << values(b.inertia) << ";\n  }\n";
   }
-  h << "  return m;\n}\n\n}  // namespace " << name << "\n";
+  h << "  m.record_shapes();\n  return m;\n}\n\n}  // namespace " << name << "\n";
   result.value = h.str();
   return result;
 }

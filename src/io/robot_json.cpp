@@ -112,8 +112,8 @@ NamedModel read_robot(const json& top) {
   out.joint_names.assign(static_cast<std::size_t>(n + 1), std::string());
 
   const json& base = member(robot, "base_link", "robot");
-  out.model.base().mass = number(member(base, "mass", "robot.base_link"), "robot.base_link.mass");
-  out.model.base().inertia = matrix(member(base, "inertia", "robot.base_link"), 3, 3, "robot.base_link.inertia");
+  out.model.edit_body(0).mass = number(member(base, "mass", "robot.base_link"), "robot.base_link.mass");
+  out.model.edit_body(0).inertia = matrix(member(base, "inertia", "robot.base_link"), 3, 3, "robot.base_link.inertia");
   out.body_names[0] = string_or(base, "name", meta ? string_or(*meta, "base_link_name", "base") : "base");
 
   // Link k (SPART id) becomes body k; its joint is the SPART joint whose child is k.
@@ -147,7 +147,7 @@ NamedModel read_robot(const json& top) {
                                      std::to_string(k + 1) + " has this link as its child"};
     const std::string jw = "robot.joints[" + std::to_string(k + 1) + "]";
     const json& j = *joints[static_cast<std::size_t>(k)];
-    Body<double>& b = out.model.body(i);
+    Body<double>& b = out.model.edit_body(i);
     b.parent = integer(member(j, "parent_link", jw), jw + ".parent_link");
     if (b.parent < 0 || b.parent >= i)
       throw ReadError{jw + ".parent_link: " + std::to_string(b.parent) + " is not a link before its child " +
@@ -180,6 +180,7 @@ NamedModel read_robot(const json& top) {
         string_or(j, "name", k < static_cast<int>(meta_joints.size()) ? meta_joints[static_cast<std::size_t>(k)]
                                                                       : "joint " + std::to_string(k + 1));
   }
+  out.model.record_shapes();
   if (const Error e = validate(out.model, ValidationOptions{false})) throw ReadError{format_error(e, out)};
   if (const std::string big = check_magnitudes(out); !big.empty()) throw ReadError{big};
   return out;

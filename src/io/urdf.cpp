@@ -400,7 +400,7 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
   };
   // The base frame is its CoM frame: SPART's R0, r0.
   {
-    Body<double>& b0 = out.model.base();
+    Body<double>& b0 = out.model.edit_body(0);
     set_mass(*base, b0);
     b0.R_com.setIdentity();
     b0.p_com.setZero();
@@ -414,7 +414,7 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
     link_of[static_cast<std::size_t>(i)] = &link;
     out.body_names[static_cast<std::size_t>(i)] = link.name;
     out.joint_names[static_cast<std::size_t>(i)] = j.name;
-    Body<double>& b = out.model.body(i);
+    Body<double>& b = out.model.edit_body(i);
     b.parent = index.at(j.parent_link_name);
     set_mass(link, b);
 
@@ -463,6 +463,7 @@ NamedModel build(const urdf::ModelInterface& urdf, const DocumentFacts& facts, s
       warnings.push_back("joint " + in_quotes(j.name) + " mimics " + in_quotes(j.mimic->joint_name) +
                          ": spart gives it a coordinate of its own (the mimic relation is not imported)");
   }
+  out.model.record_shapes();
   return out;
 }
 

@@ -27,7 +27,7 @@ const std::vector<Case>& cases() {
     std::mt19937 rng(31);
     for (const auto& t : topologies())
       for (int trial = 0; trial < 2; ++trial) {
-        ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed);
+        ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
         State s = random_state(rng, m.num_coordinates(), m.num_links());
         v.push_back({std::string(t.name) + " trial " + std::to_string(trial), std::move(m), std::move(s)});
       }
@@ -134,17 +134,19 @@ TEST(DynamicsRoutes, InertiaOnEveryCoordinateLayout) {
       {"branched_at_base", CoordinateLayout::runs_from_base},
       {"arms_from_base_with_fixed", CoordinateLayout::runs_from_base},
       {"branched_mid_arm", CoordinateLayout::tree},
-      {"with_fixed_joints", CoordinateLayout::tree}};
+      {"with_fixed_joints", CoordinateLayout::tree},
+      {"serial7_shaped", CoordinateLayout::serial},
+      {"with_fixed_joints_shaped", CoordinateLayout::tree}};
   std::mt19937 rng(8);
   for (const auto& t : topologies()) {
     ASSERT_EQ(expected.count(t.name), 1u) << t.name;
-    EXPECT_EQ(detail::coordinate_layout(random_tree(t.parents, rng, JointMix::mixed, t.fixed)), expected.at(t.name))
+    EXPECT_EQ(detail::coordinate_layout(random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames)), expected.at(t.name))
         << t.name;
   }
   const ModelXd forward = random_tree({0, 1, 2, 3, 4, 5, 6}, rng);
   ModelXd backward = forward;
   const int nq = forward.num_coordinates();
-  for (int i = 1; i <= backward.num_links(); ++i) backward.body(i).coordinate = nq - 1 - forward.body(i).coordinate;
+  for (int i = 1; i <= backward.num_links(); ++i) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
   ASSERT_TRUE(validate(backward).ok());
   EXPECT_EQ(detail::coordinate_layout(backward), CoordinateLayout::tree);
   State s = random_state(rng, nq, forward.num_links());
@@ -176,7 +178,7 @@ TEST(DynamicsRoutes, FixedSizeInertiaEqualsRuntimeSized) {
   std::mt19937 rng(9);
   const auto model = [&](const char* name) {
     for (const auto& t : topologies())
-      if (std::string(t.name) == name) return random_tree(t.parents, rng, JointMix::mixed, t.fixed);
+      if (std::string(t.name) == name) return random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
     ADD_FAILURE() << name;
     return ModelXd(1, 1);
   };

@@ -39,7 +39,7 @@ TEST(SingularInput, RegularModelSucceeds) {
 /// (mass behind the joint, PSD inertia allowed), but that joint moves no inertia.
 ModelXd chain_with_point_mass_tip(std::mt19937& rng) {
   ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
-  Body<double>& tip = model.body(3);
+  Body<double>& tip = model.edit_body(3);
   tip.inertia.setZero();
   tip.p_com.setZero();
   return model;
@@ -81,7 +81,7 @@ TEST(SingularInput, JointThatMovesAlmostNoInertiaIsNotSingular) {
   // with large but finite accelerations, and the pivot is there for the caller to judge.
   std::mt19937 rng(4);
   ModelXd model = random_tree({0, 1, 2}, rng, JointMix::revolute);
-  Body<double>& tip = model.body(3);
+  Body<double>& tip = model.edit_body(3);
   tip.inertia.setZero();
   tip.p_com = Eigen::Vector3d(1, 2, 3).cross(tip.axis).normalized() * 1e-6;  // off the axis
   const State s = random_state(rng, 3, 3);
@@ -99,9 +99,9 @@ TEST(SingularInput, FloatingBaseWithSingularBaseBlockIsReported) {
   // Every body a point mass on one line through the base CoM, moved along that line by a
   // prismatic joint: no inertia about the line, so H0 = P0^T M~_0 P0 is singular.
   ModelXd model(1, 1);
-  model.base().mass = 10.0;
-  model.base().inertia.setZero();
-  Body<double>& b = model.body(1);
+  model.edit_body(0).mass = 10.0;
+  model.edit_body(0).inertia.setZero();
+  Body<double>& b = model.edit_body(1);
   b.parent = 0;
   b.joint = JointType::prismatic;
   b.coordinate = 0;

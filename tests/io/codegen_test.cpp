@@ -40,6 +40,8 @@ void check_model(const char* stem, const Generated& generated, const char* const
   ASSERT_EQ(generated.num_coordinates(), runtime.num_coordinates()) << stem;
   for (int i = 0; i < runtime.num_bodies(); ++i) {
     expect_same_body(generated.body(i), runtime.body(i), std::string(stem) + " body " + std::to_string(i));
+    EXPECT_TRUE(generated.shape(i).recorded) << stem << " body " << i;  // make_model records the shapes
+    EXPECT_EQ(generated.shape(i), runtime.shape(i)) << stem << " body " << i;
     EXPECT_EQ(body_names[i], named.body_names[static_cast<std::size_t>(i)]) << stem;
     EXPECT_EQ(joint_names[i], named.joint_names[static_cast<std::size_t>(i)]) << stem;
     if (runtime.body(i).moves() && i > 0) {

@@ -72,7 +72,7 @@ TEST(IndependentRoutes, RandomTrees) {
   std::mt19937 rng(20261213);
   for (const auto& t : topologies())
     for (int trial = 0; trial < 3; ++trial)
-      check_all_routes(random_tree(t.parents, rng, JointMix::mixed, t.fixed), rng,
+      check_all_routes(random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames), rng,
                        std::string(t.name) + " trial " + std::to_string(trial));
 }
 
@@ -102,7 +102,7 @@ void check_link_inertias(const ModelXd& model, std::mt19937& rng, const std::str
 TEST(IndependentRoutes, LinkInertiasAreRotatedAndExactlySymmetric) {
   std::mt19937 rng(20261214);
   for (const auto& t : topologies())
-    check_link_inertias(random_tree(t.parents, rng, JointMix::mixed, t.fixed), rng, t.name);
+    check_link_inertias(random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames), rng, t.name);
   for (const auto& name : reference_names()) check_link_inertias(load_reference(name).robot.model, rng, name);
 }
 

@@ -26,38 +26,38 @@ void expect_error(const std::function<void(M&)>& mutate, ErrorCode code, int bod
 TEST(Validate, ReadyModelIsValid) { EXPECT_TRUE(validate(arm()).ok()); }
 
 TEST(Validate, ParentMustBeSmaller) {
-  expect_error([](M& m) { m.body(2).parent = 2; }, ErrorCode::bad_parent, 2, Field::parent);
-  expect_error([](M& m) { m.body(3).parent = 4; }, ErrorCode::bad_parent, 3, Field::parent);
-  expect_error([](M& m) { m.body(1).parent = -1; }, ErrorCode::bad_parent, 1, Field::parent);
+  expect_error([](M& m) { m.edit_body(2).parent = 2; }, ErrorCode::bad_parent, 2, Field::parent);
+  expect_error([](M& m) { m.edit_body(3).parent = 4; }, ErrorCode::bad_parent, 3, Field::parent);
+  expect_error([](M& m) { m.edit_body(1).parent = -1; }, ErrorCode::bad_parent, 1, Field::parent);
 }
 
 TEST(Validate, MassAndInertia) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_error([](M& m) { m.body(2).mass = -1; }, ErrorCode::negative_mass, 2, Field::mass);
-  expect_error([&](M& m) { m.body(2).mass = nan; }, ErrorCode::non_finite, 2, Field::mass);
-  expect_error([](M& m) { m.body(3).inertia(0, 1) = 0.1; }, ErrorCode::inertia_not_symmetric, 3, Field::inertia);
-  expect_error([](M& m) { m.body(3).inertia = Eigen::Vector3d(1, 1, -1).asDiagonal(); },
+  expect_error([](M& m) { m.edit_body(2).mass = -1; }, ErrorCode::negative_mass, 2, Field::mass);
+  expect_error([&](M& m) { m.edit_body(2).mass = nan; }, ErrorCode::non_finite, 2, Field::mass);
+  expect_error([](M& m) { m.edit_body(3).inertia(0, 1) = 0.1; }, ErrorCode::inertia_not_symmetric, 3, Field::inertia);
+  expect_error([](M& m) { m.edit_body(3).inertia = Eigen::Vector3d(1, 1, -1).asDiagonal(); },
                ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
-  expect_error([](M& m) { m.body(3).inertia.setZero(); }, ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
-  expect_error([](M& m) { m.body(1).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal(); },
+  expect_error([](M& m) { m.edit_body(3).inertia.setZero(); }, ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
+  expect_error([](M& m) { m.edit_body(1).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal(); },
                ErrorCode::inertia_triangle_inequality, 1, Field::inertia);
-  expect_error([](M& m) { m.base().mass = 0; }, ErrorCode::inertia_without_mass, 0, Field::inertia);
-  expect_error([&](M& m) { m.base().inertia(2, 2) = std::numeric_limits<double>::infinity(); }, ErrorCode::non_finite, 0,
+  expect_error([](M& m) { m.edit_body(0).mass = 0; }, ErrorCode::inertia_without_mass, 0, Field::inertia);
+  expect_error([&](M& m) { m.edit_body(0).inertia(2, 2) = std::numeric_limits<double>::infinity(); }, ErrorCode::non_finite, 0,
                Field::inertia);
 }
 
 TEST(Validate, ThinPlateOnTheTriangleBoundIsAccepted) {
   M m = arm();
-  m.body(2).inertia = Eigen::Vector3d(0.3, 0.7, 1.0).asDiagonal();  // I_zz = I_xx + I_yy exactly
+  m.edit_body(2).inertia = Eigen::Vector3d(0.3, 0.7, 1.0).asDiagonal();  // I_zz = I_xx + I_yy exactly
   EXPECT_TRUE(validate(m).ok());
 }
 
 TEST(Validate, RelaxedInertiaAcceptsPlanarModelsButNotNegativeMoments) {
   M m = arm();
-  m.body(2).inertia = Eigen::Vector3d(0, 0, 0.12).asDiagonal();  // SPART's planar ManiSat keeps I_zz only
+  m.edit_body(2).inertia = Eigen::Vector3d(0, 0, 0.12).asDiagonal();  // SPART's planar ManiSat keeps I_zz only
   EXPECT_EQ(validate(m).code, ErrorCode::inertia_not_positive_definite);
   EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
-  m.body(2).inertia(0, 0) = -0.01;
+  m.edit_body(2).inertia(0, 0) = -0.01;
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
 }
 
@@ -65,7 +65,7 @@ TEST(Validate, RelaxedInertiaAcceptsPlanarModelsButNotNegativeMoments) {
 /// symmetrization to infinity and the moments to NaN, which passed the relaxed check.
 TEST(Validate, RelaxedInertiaRefusesNanMoments) {
   M m = arm();
-  m.body(2).inertia << 0.1, 0, 0, 0, 0.09, 1e308, 0, 1e308, 0.02;
+  m.edit_body(2).inertia << 0.1, 0, 0, 0, 0.09, 1e308, 0, 1e308, 0.02;
   const Eigen::Matrix3d& I = m.body(2).inertia;
   EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // how the check once met NaN moments
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
@@ -73,31 +73,31 @@ TEST(Validate, RelaxedInertiaRefusesNanMoments) {
 }
 
 TEST(Validate, Axes) {
-  expect_error([](M& m) { m.body(4).axis.setZero(); }, ErrorCode::zero_axis, 4, Field::axis);
-  expect_error([](M& m) { m.body(4).axis << 0, 0, 2; }, ErrorCode::axis_not_unit, 4, Field::axis);
-  expect_error([](M& m) { m.body(4).axis(0) = std::numeric_limits<double>::quiet_NaN(); }, ErrorCode::non_finite, 4,
+  expect_error([](M& m) { m.edit_body(4).axis.setZero(); }, ErrorCode::zero_axis, 4, Field::axis);
+  expect_error([](M& m) { m.edit_body(4).axis << 0, 0, 2; }, ErrorCode::axis_not_unit, 4, Field::axis);
+  expect_error([](M& m) { m.edit_body(4).axis(0) = std::numeric_limits<double>::quiet_NaN(); }, ErrorCode::non_finite, 4,
                Field::axis);
 }
 
 TEST(Validate, Transforms) {
-  expect_error([](M& m) { m.body(2).R_joint(0, 0) = 2; }, ErrorCode::not_a_rotation, 2, Field::joint_transform);
-  expect_error([](M& m) { m.body(2).R_com = -Eigen::Matrix3d::Identity(); }, ErrorCode::not_a_rotation, 2,
+  expect_error([](M& m) { m.edit_body(2).R_joint(0, 0) = 2; }, ErrorCode::not_a_rotation, 2, Field::joint_transform);
+  expect_error([](M& m) { m.edit_body(2).R_com = -Eigen::Matrix3d::Identity(); }, ErrorCode::not_a_rotation, 2,
                Field::body_transform);
-  expect_error([](M& m) { m.body(3).p_joint(1) = std::numeric_limits<double>::infinity(); }, ErrorCode::non_finite, 3,
+  expect_error([](M& m) { m.edit_body(3).p_joint(1) = std::numeric_limits<double>::infinity(); }, ErrorCode::non_finite, 3,
                Field::joint_transform);
 }
 
 TEST(Validate, Coordinates) {
-  expect_error([](M& m) { m.body(3).coordinate = 1; }, ErrorCode::bad_coordinate_index, 3, Field::joint);
-  expect_error([](M& m) { m.body(3).coordinate = 4; }, ErrorCode::bad_coordinate_index, 3, Field::joint);
-  expect_error([](M& m) { m.body(4).joint = JointType::fixed; }, ErrorCode::fixed_joint_with_coordinate, 4, Field::joint);
+  expect_error([](M& m) { m.edit_body(3).coordinate = 1; }, ErrorCode::bad_coordinate_index, 3, Field::joint);
+  expect_error([](M& m) { m.edit_body(3).coordinate = 4; }, ErrorCode::bad_coordinate_index, 3, Field::joint);
+  expect_error([](M& m) { m.edit_body(4).joint = JointType::fixed; }, ErrorCode::fixed_joint_with_coordinate, 4, Field::joint);
 }
 
 TEST(Validate, MovingJointMustMoveMass) {
   expect_error(
       [](M& m) {
-        m.body(4).mass = 0;
-        m.body(4).inertia.setZero();
+        m.edit_body(4).mass = 0;
+        m.edit_body(4).inertia.setZero();
       },
       ErrorCode::massless_subtree, 4, Field::mass);
 }
@@ -105,17 +105,17 @@ TEST(Validate, MovingJointMustMoveMass) {
 TEST(Validate, MasslessFrameOnAFixedJointIsNormal) {
   Model<double, 4, 5> m;
   const auto src = arm();
-  for (int i = 0; i <= 4; ++i) m.body(i) = src.body(i);
-  m.body(5).parent = 4;  // a tool frame: fixed, massless, no inertia
-  m.body(5).joint = JointType::fixed;
-  m.body(5).coordinate = -1;
-  m.body(5).p_joint << 0.25, 0, 0;
+  for (int i = 0; i <= 4; ++i) m.set_body(i, src.body(i));
+  m.edit_body(5).parent = 4;  // a tool frame: fixed, massless, no inertia
+  m.edit_body(5).joint = JointType::fixed;
+  m.edit_body(5).coordinate = -1;
+  m.edit_body(5).p_joint << 0.25, 0, 0;
   EXPECT_TRUE(validate(m).ok());
 }
 
 TEST(Validate, Limits) {
-  expect_error([](M& m) { m.body(2).limits.lower = 3; }, ErrorCode::bad_limits, 2, Field::limits);
-  expect_error([](M& m) { m.body(2).limits.velocity = -1; }, ErrorCode::bad_limits, 2, Field::limits);
+  expect_error([](M& m) { m.edit_body(2).limits.lower = 3; }, ErrorCode::bad_limits, 2, Field::limits);
+  expect_error([](M& m) { m.edit_body(2).limits.velocity = -1; }, ErrorCode::bad_limits, 2, Field::limits);
 }
 
 TEST(Validate, RuntimeSizedCounts) {

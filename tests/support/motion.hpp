@@ -65,7 +65,7 @@ inline Eigen::MatrixXd block_inertia(const ModelXd& model, const Data& d) {
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     M.block<3, 3>(6 * i, 6 * i) = d.inertia[k];
-    M.block<3, 3>(6 * i + 3, 6 * i + 3) = model.bodies[k].mass * Eigen::Matrix3d::Identity();
+    M.block<3, 3>(6 * i + 3, 6 * i + 3) = model.bodies()[k].mass * Eigen::Matrix3d::Identity();
   }
   return M;
 }

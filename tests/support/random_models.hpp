@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -34,10 +35,29 @@ inline Eigen::Matrix3d random_inertia(std::mt19937& rng, double mass) {
 
 enum class JointMix { revolute, mixed };
 
+/// Frames of random_tree's bodies: every one a random rotation and axis (`general`), or
+/// (`shaped`) by body index the shapes forward kinematics takes shortcuts for (BodyShape):
+/// joint frame the identity (i % 4 = 1), a random turn about x, y or z (i % 4 = 2, 3) or random;
+/// joint axis along x, y or z (i % 3 != 0) or random; CoM frame parallel (i odd) or random.
+enum class Frames { general, shaped };
+
+/// R turned by a random angle about coordinate axis a, entries set exactly as
+/// detail::rotation_shape recognizes them.
+inline Eigen::Matrix3d random_turn_about(int a, std::mt19937& rng) {
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  const double t = angle(rng), c = std::cos(t), s = std::sin(t);
+  const int i = (a + 1) % 3, j = (a + 2) % 3;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R(i, i) = R(j, j) = c;
+  R(j, i) = s;
+  R(i, j) = -s;
+  return R;
+}
+
 /// A tree with the given parents (parents[i-1] = parent of body i). With JointMix::mixed,
-/// every third joint is prismatic and body 5 (if present and a leaf-carrying body) is fixed.
+/// every third joint is prismatic; fixed_bodies are on fixed joints. Shapes recorded.
 inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, JointMix mix = JointMix::mixed,
-                           const std::vector<int>& fixed_bodies = {}) {
+                           const std::vector<int>& fixed_bodies = {}, Frames frames = Frames::general) {
   const int n = static_cast<int>(parents.size());
   int nq = 0;
   auto is_fixed = [&](int i) {
@@ -48,11 +68,11 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
   for (int i = 1; i <= n; ++i) nq += is_fixed(i) ? 0 : 1;
   ModelXd m(n, nq);
   std::uniform_real_distribution<double> mass(0.5, 20.0);
-  m.base().mass = 150.0;
-  m.base().inertia = random_inertia(rng, 150.0);
+  m.edit_body(0).mass = 150.0;
+  m.edit_body(0).inertia = random_inertia(rng, 150.0);
   int q = 0;
   for (int i = 1; i <= n; ++i) {
-    Body<double>& b = m.body(i);
+    Body<double>& b = m.edit_body(i);
     b.parent = parents[static_cast<std::size_t>(i - 1)];
     if (is_fixed(i)) {
       b.joint = JointType::fixed;
@@ -68,7 +88,14 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
     b.p_com = random_vector(rng, 0.4);
     b.mass = mass(rng);
     b.inertia = random_inertia(rng, b.mass);
+    if (frames == Frames::shaped) {
+      if (i % 4 == 1) b.R_joint.setIdentity();
+      if (i % 4 == 2 || i % 4 == 3) b.R_joint = random_turn_about(i % 3, rng);
+      if (i % 3 != 0) b.axis = (i % 6 < 3 ? 1.0 : -1.0) * Eigen::Vector3d::Unit((i / 3 + i) % 3);  // +y +z -z -x +x +y
+      if (i % 2 == 1) b.R_com.setIdentity();
+    }
   }
+  m.record_shapes();
   return m;
 }
 
@@ -97,6 +124,7 @@ struct Topology {
   const char* name;
   std::vector<int> parents;
   std::vector<int> fixed;
+  Frames frames = Frames::general;
 };
 
 inline std::vector<Topology> topologies() {
@@ -107,6 +135,8 @@ inline std::vector<Topology> topologies() {
       {"with_fixed_joints", {0, 1, 2, 3, 4, 2, 6}, {1, 5}},
       {"serial_with_fixed_joints", {0, 1, 2, 3, 4, 5}, {3, 6}},           // fixed mid-arm and at the tip
       {"arms_from_base_with_fixed", {0, 1, 2, 0, 4, 5, 0}, {1, 6}},      // three arms on the base
+      {"serial7_shaped", {0, 1, 2, 3, 4, 5, 6}, {}, Frames::shaped},       // frames forward kinematics
+      {"with_fixed_joints_shaped", {0, 1, 2, 3, 4, 2, 6}, {1, 5}, Frames::shaped},  // takes shortcuts for
   };
 }
 

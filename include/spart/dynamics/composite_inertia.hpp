@@ -19,7 +19,7 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
     RigidInertia<Scalar>& Y = dyn.composite[k];  // written in place (see detail::assign_cross)
-    Y.mass = model.bodies[k].mass;
+    Y.mass = model.bodies()[k].mass;
     Y.first_moment.setZero();
     Y.rotational = kin.inertia[k];
     if (i == 0) dyn.motion[k].setZero();
@@ -27,7 +27,7 @@ void composite_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
-    const auto p = static_cast<std::size_t>(model.bodies[k].parent);
+    const auto p = static_cast<std::size_t>(model.bodies()[k].parent);
     dyn.composite[p].add_shifted(dyn.composite[k], kin.r[k] - kin.r[p]);
   }
 }

@@ -29,7 +29,7 @@ void velocity_composites(const Model<Scalar, N, NB>& model, const KinematicsData
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
-    const auto p = static_cast<std::size_t>(model.bodies[k].parent);
+    const auto p = static_cast<std::size_t>(model.bodies()[k].parent);
     const Vector3<Scalar> d = kin.r[k] - kin.r[p];
     const Vector3<Scalar> nu = kin.twist[k].template tail<3>() - kin.twist[p].template tail<3>();
     const RigidInertia<Scalar>& c = dyn.composite[k];
@@ -108,7 +108,7 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
   }
   for (int k = 1; k < model.num_bodies(); ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const int ck = model.bodies[kk].coordinate;
+    const int ck = model.bodies()[kk].coordinate;
     if (ck < 0) continue;
     const RigidInertia<Scalar>& M = dyn.composite[kk];
     const Matrix3<Scalar>& Q = dyn.convective_moment[kk];
@@ -139,9 +139,9 @@ void convective_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<
     const Vector3<Scalar> x = alpha + dr.cross(beta), y = gamma + dv.cross(beta);
     // Base column l: a = w0 x e_l, c = e_l (e_l = R0 column l), b0 = 0: C(k, l) = e_l.(x x w0 + y).
     Cm0.row(ck).template head<3>().noalias() = (R0.transpose() * (x.cross(w0) + y)).transpose();
-    for (int s = model.bodies[kk].parent; s > 0; s = model.bodies[static_cast<std::size_t>(s)].parent) {
+    for (int s = model.bodies()[kk].parent; s > 0; s = model.bodies()[static_cast<std::size_t>(s)].parent) {
       const auto ks = static_cast<std::size_t>(s);
-      const int cs = model.bodies[ks].coordinate;
+      const int cs = model.bodies()[ks].coordinate;
       if (cs < 0) continue;
       const Vector6<Scalar>& p0 = dyn.motion_at_base[ks];
       const Vector6<Scalar>& q0 = dyn.motion_rate_at_base[ks];

@@ -42,7 +42,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
   // 1. outward: own inertia and bias of every body, velocity-product accelerations
   for (int i = 0; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const Vector3<Scalar> w = kin.twist[k].template head<3>();
     Matrix6<Scalar>& X = dyn.articulated[k];
     X.setZero();
@@ -73,7 +73,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
   // 2. inward: articulated inertias and bias wrenches
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const auto p = static_cast<std::size_t>(b.parent);
     const Matrix6<Scalar>& X = dyn.articulated[k];
     Vector6<Scalar> z = dyn.wrench[k];
@@ -114,7 +114,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
   kin.twist_rate[0].template tail<3>() = x.template tail<3>();
   for (int i = 1; i < nb; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const auto p = static_cast<std::size_t>(b.parent);
     Vector6<Scalar> a = shift_twist(kin.twist_rate[p], kin.r[k] - kin.r[p]) + dyn.bias_acceleration[k];
     if (b.coordinate >= 0) {

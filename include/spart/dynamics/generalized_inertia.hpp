@@ -18,7 +18,7 @@ CoordinateLayout coordinate_layout(const Model<Scalar, N, NB>& model) noexcept {
   bool branched = false;
   int seen = 0;
   for (int j = 1; j < model.num_bodies(); ++j) {
-    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(j)];
+    const Body<Scalar>& b = model.bodies()[static_cast<std::size_t>(j)];
     if (b.parent != j - 1 && b.parent != 0) return CoordinateLayout::tree;
     if (b.coordinate >= 0 && b.coordinate != seen++) return CoordinateLayout::tree;
     branched = branched || (j > 1 && b.parent == 0);
@@ -35,7 +35,7 @@ SPART_NEVER_INLINE void upper_entries_by_runs(const Model<Scalar, N, NB>& model,
   for (int c = 1; c < model.num_coordinates(); ++c) Hm.col(c).head(c).setZero();
   int first = 0, seen = 0;  // the arm's first coordinate, the coordinates before body j
   for (int j = 1; j < model.num_bodies(); ++j) {
-    const Body<Scalar>& b = model.bodies[static_cast<std::size_t>(j)];
+    const Body<Scalar>& b = model.bodies()[static_cast<std::size_t>(j)];
     if (b.parent == 0) first = seen;
     if (b.coordinate < 0) continue;
     const int c = b.coordinate;
@@ -56,10 +56,10 @@ SPART_NEVER_INLINE void off_diagonal_entries_by_walk(const Model<Scalar, N, NB>&
       if (r != c) Hm(r, c) = Scalar(0);
   for (int j = 1; j < model.num_bodies(); ++j) {
     const auto kj = static_cast<std::size_t>(j);
-    const int cj = model.bodies[kj].coordinate;
+    const int cj = model.bodies()[kj].coordinate;
     if (cj < 0) continue;
-    for (int i = model.bodies[kj].parent; i > 0; i = model.bodies[static_cast<std::size_t>(i)].parent) {
-      const int ci = model.bodies[static_cast<std::size_t>(i)].coordinate;
+    for (int i = model.bodies()[kj].parent; i > 0; i = model.bodies()[static_cast<std::size_t>(i)].parent) {
+      const int ci = model.bodies()[static_cast<std::size_t>(i)].coordinate;
       if (ci >= 0) Hm(ci, cj) = Hm(cj, ci) = p_at_base.row(ci).dot(F_at_base.col(cj));
     }
   }
@@ -98,8 +98,8 @@ SPART_ALWAYS_INLINE void generalized_inertia(const Model<Scalar, N, NB>& model, 
   int off_chain = 0;
   for (int j = 1; j < model.num_bodies(); ++j) {
     const auto kj = static_cast<std::size_t>(j);
-    const int cj = model.bodies[kj].coordinate;
-    off_chain |= (model.bodies[kj].parent - (j - 1)) | (cj - (j - 1));
+    const int cj = model.bodies()[kj].coordinate;
+    off_chain |= (model.bodies()[kj].parent - (j - 1)) | (cj - (j - 1));
     if (cj < 0) continue;
     const Vector6<Scalar>& p = dyn.motion[kj];
     Vector6<Scalar> F;
@@ -140,7 +140,7 @@ void generalized_inertia_base_rows(const Model<Scalar, N, NB>& model, const Kine
   H0 = base_inertia(R0, dyn.composite[0]);
   for (int j = 1; j < model.num_bodies(); ++j) {
     const auto kj = static_cast<std::size_t>(j);
-    const int cj = model.bodies[kj].coordinate;
+    const int cj = model.bodies()[kj].coordinate;
     if (cj < 0) continue;
     const Vector6<Scalar> F = shift_wrench(dyn.composite[kj].apply(dyn.motion[kj]), kin.r[kj] - kin.r[0]);
     detail::multiply_to(R0.transpose(), F.template head<3>(), H0m.col(cj).template head<3>());

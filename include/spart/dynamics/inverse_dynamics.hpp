@@ -29,13 +29,13 @@ void newton_euler_inward(const Model<Scalar, N, NB>& model, const KinematicsData
     detail::multiply_to(kin.inertia[k], kin.twist_rate[k].template head<3>(), f.template head<3>());
     detail::multiply_to(kin.inertia[k], w, Iw);
     f.template head<3>() += w.cross(Iw);
-    f.template tail<3>() = model.bodies[k].mass * kin.twist_rate[k].template tail<3>();
+    f.template tail<3>() = model.bodies()[k].mass * kin.twist_rate[k].template tail<3>();
     if (i == 0) f -= wF0;
     else f -= wFm.col(i - 1);
   }
   for (int i = nb - 1; i > 0; --i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const auto p = static_cast<std::size_t>(b.parent);
     if (b.coordinate >= 0) taum(b.coordinate) = joint_twist_vector(model, kin, i).dot(dyn.wrench[k]);
     dyn.wrench[p] += shift_wrench(dyn.wrench[k], kin.r[k] - kin.r[p]);
@@ -97,7 +97,7 @@ bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData
     const auto k = static_cast<std::size_t>(i);
     const Vector6<Scalar> a = shift_twist(t0dot, kin.r[k] - kin.r[0]);
     kin.twist_rate[k] += a;
-    const int c = model.bodies[k].coordinate;
+    const int c = model.bodies()[k].coordinate;
     if (i > 0 && c >= 0) taum(c) += dyn.motion[k].dot(dyn.composite[k].apply(a));
   }
   return positive && x.allFinite();

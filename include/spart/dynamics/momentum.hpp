@@ -13,7 +13,7 @@ Vector3<Scalar> linear_momentum(const Model<Scalar, N, NB>& model, const Kinemat
   Vector3<Scalar> L = Vector3<Scalar>::Zero();
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    L += model.bodies[k].mass * kin.twist[k].template tail<3>();
+    L += model.bodies()[k].mass * kin.twist[k].template tail<3>();
   }
   return L;
 }
@@ -28,7 +28,7 @@ Vector3<Scalar> angular_momentum(const Model<Scalar, N, NB>& model, const Kinema
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     h.noalias() += kin.inertia[k] * kin.twist[k].template head<3>();
-    h += (kin.r[k] - point).cross(model.bodies[k].mass * kin.twist[k].template tail<3>());
+    h += (kin.r[k] - point).cross(model.bodies()[k].mass * kin.twist[k].template tail<3>());
   }
   return h;
 }
@@ -41,7 +41,7 @@ Scalar kinetic_energy(const Model<Scalar, N, NB>& model, const KinematicsData<Sc
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const auto w = kin.twist[k].template head<3>();
-    T += w.dot(kin.inertia[k] * w) + model.bodies[k].mass * kin.twist[k].template tail<3>().squaredNorm();
+    T += w.dot(kin.inertia[k] * w) + model.bodies()[k].mass * kin.twist[k].template tail<3>().squaredNorm();
   }
   return T / Scalar(2);
 }

@@ -23,9 +23,9 @@ void jacobian(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N,
   J0.template bottomLeftCorner<3, 3>().noalias() = skew(data.r[0] - point) * data.R[0];
   J0.template bottomRightCorner<3, 3>().setIdentity();
   Jm.setZero();
-  for (int j = body; j > 0; j = model.bodies[static_cast<std::size_t>(j)].parent) {
+  for (int j = body; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
     const auto k = static_cast<std::size_t>(j);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     if (b.joint == JointType::revolute) {
       Jm.col(b.coordinate).template head<3>() = data.axis[k];
       Jm.col(b.coordinate).template tail<3>() = data.axis[k].cross(point - data.r_joint[k]);
@@ -52,9 +52,9 @@ void jacobian_derivative(const Model<Scalar, N, NB>& model, const KinematicsData
   J0d.template bottomLeftCorner<3, 3>().noalias() =
       skew(data.r[0] - point) * dR0 + skew(data.twist[0].template tail<3>() - v_point) * data.R[0];
   Jmd.setZero();
-  for (int j = body; j > 0; j = model.bodies[static_cast<std::size_t>(j)].parent) {
+  for (int j = body; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
     const auto k = static_cast<std::size_t>(j);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     if (b.joint == JointType::fixed) continue;
     const Vector3<Scalar> w_j = data.twist[k].template head<3>();
     const Vector3<Scalar> de = w_j.cross(data.axis[k]);  // the axis turns with its link

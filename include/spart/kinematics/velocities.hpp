@@ -14,7 +14,7 @@ template <class Scalar, int N, int NB, class Out>
 SPART_ALWAYS_INLINE void joint_twist_vector_to(const Model<Scalar, N, NB>& model,
                                                const KinematicsData<Scalar, N, NB>& data, int i, Out&& p) noexcept {
   const auto k = static_cast<std::size_t>(i);
-  switch (model.bodies[k].joint) {
+  switch (model.bodies()[k].joint) {
     case JointType::revolute:
       p.template head<3>() = data.axis[k];
       detail::assign_cross(p.template tail<3>(), data.axis[k], data.joint_to_com[k]);
@@ -56,7 +56,7 @@ void velocities(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>
   data.twist[0].template tail<3>() = u0.template tail<3>();
   for (int i = 1; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const auto p = static_cast<std::size_t>(b.parent);
     const Vector3<Scalar> w_p = data.twist[p].template head<3>();
     Vector3<Scalar> w = w_p;
@@ -87,7 +87,7 @@ void accelerations(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, 
   data.twist_rate[0].template tail<3>() = u0dot.template tail<3>();
   for (int i = 1; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Body<Scalar>& b = model.bodies[k];
+    const Body<Scalar>& b = model.bodies()[k];
     const auto p = static_cast<std::size_t>(b.parent);
     const Vector3<Scalar> w_p = data.twist[p].template head<3>();
     const Vector3<Scalar> dw_p = data.twist_rate[p].template head<3>();

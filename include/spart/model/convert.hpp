@@ -16,7 +16,7 @@ Result<Model<Scalar, N2, NB2>> resize_model(const Model<Scalar, N, NB>& m) {
     return out;
   }
   out.value = m.template make_like<Scalar, N2, NB2>();
-  for (int i = 0; i < m.num_bodies(); ++i) out.value.body(i) = m.body(i);
+  for (int i = 0; i < m.num_bodies(); ++i) out.value.set_body(i, m.body(i));
   return out;
 }
 

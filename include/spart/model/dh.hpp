@@ -77,12 +77,12 @@ Result<DhModel<Scalar, (N == 0 ? NB : N), NB>> model_from_dh(const DhTable<Scala
   }
   Model<Scalar, NQ, NB>& m = out.value.model;
   if constexpr (NB == Dynamic) m = Model<Scalar, NQ, NB>(n, nq);
-  m.base().mass = table.base_mass;
-  m.base().inertia = table.base_inertia;
+  m.edit_body(0).mass = table.base_mass;
+  m.edit_body(0).inertia = table.base_inertia;
   int q = 0;
   for (int i = 1; i <= n; ++i) {
     const DhRow<Scalar>& row = table.rows[static_cast<std::size_t>(i - 1)];
-    Body<Scalar>& b = m.body(i);
+    Body<Scalar>& b = m.edit_body(i);
     b.parent = i - 1;
     b.joint = row.type;
     b.coordinate = row.type == JointType::fixed ? -1 : q++;
@@ -110,6 +110,7 @@ Result<DhModel<Scalar, (N == 0 ? NB : N), NB>> model_from_dh(const DhTable<Scala
     b.limits = row.limits;
   }
   out.value.end_effector = {Matrix3<Scalar>::Identity(), table.rows[static_cast<std::size_t>(n - 1)].com_to_next};
+  m.record_shapes();
   out.error = validate(m);
   return out;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "spart/config.hpp"
+#include "spart/model/body_shape.hpp"
 
 #include <limits>
 
@@ -58,6 +59,10 @@ struct Body {
 /// whose joints move (one coordinate each). Fixed joints are kept as bodies with no
 /// coordinate, so every SPART link keeps its own index, frame and outputs.
 /// N and NB are compile-time sizes, or spart::Dynamic (then set at construction).
+/// Each body's shape (BodyShape: a joint frame that is the identity or a turn about x, y or z,
+/// a joint axis along x, y or z, a CoM frame parallel to the joint frame) is recorded with it,
+/// so that forward kinematics need not look for it on every call; bodies are written through
+/// set_body (records) or edit_body (forgets until record_shapes()), never behind the record's back.
 template <class Scalar_, int N_, int NB_ = N_>
 struct Model {
   using Scalar = Scalar_;
@@ -66,26 +71,46 @@ struct Model {
   static_assert(N == Dynamic || NB == Dynamic || NB >= N, "a model has at least as many links as coordinates");
   static_assert((N == Dynamic) == (NB == Dynamic), "N and NB are both fixed or both Dynamic");
 
-  Array<Body<Scalar>, add_size(NB, 1)> bodies{};  ///< index 0 is the base
-
   Model() = default;
   /// Runtime-sized model (N = NB = Dynamic): allocates here, never in an algorithm.
   Model(int num_links, int num_coordinates) : num_coordinates_(num_coordinates) {
     static_assert(NB == Dynamic, "only a Dynamic model takes sizes at run time");
-    detail::resize_if_dynamic<Body<Scalar>, add_size(NB, 1)>(bodies, num_links + 1);
+    detail::resize_if_dynamic<Body<Scalar>, add_size(NB, 1)>(bodies_, num_links + 1);
+    detail::resize_if_dynamic<BodyShape, add_size(NB, 1)>(shapes_, num_links + 1);
   }
 
-  int num_links() const noexcept { return static_cast<int>(bodies.size()) - 1; }
-  int num_bodies() const noexcept { return static_cast<int>(bodies.size()); }
+  int num_links() const noexcept { return static_cast<int>(bodies_.size()) - 1; }
+  int num_bodies() const noexcept { return static_cast<int>(bodies_.size()); }
   int num_coordinates() const noexcept { return num_coordinates_; }
-  const Body<Scalar>& base() const noexcept { return bodies[0]; }
-  Body<Scalar>& base() noexcept { return bodies[0]; }
-  const Body<Scalar>& body(int i) const noexcept { return bodies[static_cast<std::size_t>(i)]; }
-  Body<Scalar>& body(int i) noexcept { return bodies[static_cast<std::size_t>(i)]; }
+  /// The bodies, index 0 the base (read-only: write through edit_body(i) or set_body).
+  const Array<Body<Scalar>, add_size(NB, 1)>& bodies() const noexcept { return bodies_; }
+  const Body<Scalar>& base() const noexcept { return bodies_[0]; }
+  const Body<Scalar>& body(int i) const noexcept { return bodies_[static_cast<std::size_t>(i)]; }
+  /// Body i to edit (i = 0: the base). Forgets its recorded shape: forward kinematics then
+  /// looks at its frames on every call, as for a body never recorded, until record_shapes() or
+  /// set_body records it again. (Reading goes through body(i), which keeps the shape; a
+  /// reference from here written after record_shapes() is caught by an assertion in debug builds.)
+  Body<Scalar>& edit_body(int i) noexcept {
+    shapes_[static_cast<std::size_t>(i)] = BodyShape{};
+    return bodies_[static_cast<std::size_t>(i)];
+  }
+  /// Replace body i and record its shape.
+  void set_body(int i, const Body<Scalar>& b) noexcept {
+    const auto k = static_cast<std::size_t>(i);
+    bodies_[k] = b;
+    shapes_[k] = detail::shape_of(b.R_joint, b.axis, b.R_com, b.inertia);
+  }
+  /// What forward kinematics may skip for body i (BodyShape::recorded false: nothing recorded).
+  const BodyShape& shape(int i) const noexcept { return shapes_[static_cast<std::size_t>(i)]; }
+  /// Record every body's shape (each model builder here calls it last). O(n), no allocation.
+  void record_shapes() noexcept {
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      shapes_[k] = detail::shape_of(bodies_[k].R_joint, bodies_[k].axis, bodies_[k].R_com, bodies_[k].inertia);
+  }
 
   Scalar total_mass() const noexcept {
     Scalar m(0);
-    for (const auto& b : bodies) m += b.mass;
+    for (const auto& b : bodies_) m += b.mass;
     return m;
   }
 
@@ -93,7 +118,7 @@ struct Model {
   template <class NewScalar>
   Model<NewScalar, N, NB> cast() const {
     Model<NewScalar, N, NB> m = make_like<NewScalar, N, NB>();
-    for (int i = 0; i < num_bodies(); ++i) m.body(i) = body(i).template cast<NewScalar>();
+    for (int i = 0; i < num_bodies(); ++i) m.set_body(i, body(i).template cast<NewScalar>());
     return m;
   }
 
@@ -105,6 +130,8 @@ struct Model {
   }
 
  private:
+  Array<Body<Scalar>, add_size(NB, 1)> bodies_{};
+  Array<BodyShape, add_size(NB, 1)> shapes_{};  // derived from bodies_: kept in step by edit_body, set_body
   int num_coordinates_ = N == Dynamic ? 0 : N;
 };
 

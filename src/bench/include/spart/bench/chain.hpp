@@ -27,13 +27,13 @@ Model<Scalar, N, N> chain_model(int n = N, const ChainSpec& spec = {}) {
     else return Model<Scalar, N, N>();
   }();
   const auto s = [](double v) { return static_cast<Scalar>(v); };
-  Body<Scalar>& base = model.body(0);
+  Body<Scalar>& base = model.edit_body(0);
   base.mass = s(spec.base_mass);
   base.inertia = Matrix3<Scalar>::Identity() * s(spec.base_mass / 6.0 * 4.0 * spec.base_half_size * spec.base_half_size);
   const double m = spec.link_mass, r = spec.link_radius, l = spec.link_length;
   const double axial = 0.5 * m * r * r, transverse = m * (3.0 * r * r + l * l) / 12.0;
   for (int i = 1; i <= model.num_links(); ++i) {
-    Body<Scalar>& b = model.body(i);
+    Body<Scalar>& b = model.edit_body(i);
     b.parent = i - 1;
     b.joint = JointType::revolute;
     b.coordinate = i - 1;
@@ -45,6 +45,7 @@ Model<Scalar, N, N> chain_model(int n = N, const ChainSpec& spec = {}) {
     b.mass = s(m);
     b.inertia = Vector3<Scalar>(s(axial), s(transverse), s(transverse)).asDiagonal();
   }
+  model.record_shapes();
   return model;
 }
 
