@@ -2,6 +2,7 @@
 // model keeps or forgets it, and that forward kinematics and link inertias with the shortcuts
 // it allows equal an independent route (4x4 transforms built from the frame conventions).
 #include "../support/random_models.hpp"
+#include "../support/reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,10 @@ TEST(BodyShape, RecordsWhatTheNumbersState) {
     EXPECT_EQ(rotation_shape(off), BodyShape::general) << a;
     off = R;
     off((a + 1) % 3, (a + 1) % 3) = std::nextafter(R((a + 1) % 3, (a + 1) % 3), 2.0);  // c != c
+    EXPECT_EQ(rotation_shape(off), BodyShape::general) << a;
+    off = R;
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    off(j, i) = std::nextafter(R(j, i), 2.0);  // s != s
     EXPECT_EQ(rotation_shape(off), BodyShape::general) << a;
   }
   EXPECT_EQ(rotation_shape(random_rotation(rng)), BodyShape::general);
@@ -65,6 +70,8 @@ TEST(BodyShape, EditingForgetsAndSettingRecords) {
   EXPECT_EQ(recorded[3].axis, BodyShape::general);
   EXPECT_TRUE(recorded[1].com_frame_parallel);
   EXPECT_FALSE(recorded[2].com_frame_parallel);
+  EXPECT_TRUE(recorded[2].inertia_diagonal);
+  EXPECT_FALSE(recorded[3].inertia_diagonal);
 
   const ModelXd& read_only = m;
   EXPECT_GT(read_only.body(3).mass, 0.0);
@@ -146,6 +153,7 @@ TEST(BodyShape, KinematicsWithAndWithoutRecordedShapesMatchTransforms) {
   std::mt19937 rng(7);
   for (const auto& t : topologies()) {
     ModelXd model = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
+    ASSERT_TRUE(validate(model).ok()) << t.name;  // physical masses and inertias, unit axes, rotations
     const State s = random_state(rng, model.num_coordinates());
     expect_kinematics_match_transforms(model, s, std::string(t.name) + " recorded");
     for (int i = 0; i < model.num_bodies(); ++i) model.edit_body(i);  // forget every shape

@@ -38,7 +38,8 @@ enum class JointMix { revolute, mixed };
 /// Frames of random_tree's bodies: every one a random rotation and axis (`general`), or
 /// (`shaped`) by body index the shapes forward kinematics takes shortcuts for (BodyShape):
 /// joint frame the identity (i % 4 = 1), a random turn about x, y or z (i % 4 = 2, 3) or random;
-/// joint axis along x, y or z (i % 3 != 0) or random; CoM frame parallel (i odd) or random.
+/// joint axis along x, y or z (i % 3 != 0) or random; CoM frame parallel (i odd) or random;
+/// inertia diagonal (i even) or random.
 enum class Frames { general, shaped };
 
 /// R turned by a random angle about coordinate axis a, entries set exactly as
@@ -93,6 +94,10 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
       if (i % 4 == 2 || i % 4 == 3) b.R_joint = random_turn_about(i % 3, rng);
       if (i % 3 != 0) b.axis = (i % 6 < 3 ? 1.0 : -1.0) * Eigen::Vector3d::Unit((i / 3 + i) % 3);  // +y +z -z -x +x +y
       if (i % 2 == 1) b.R_com.setIdentity();
+      if (i % 2 == 0) {  // the diagonal of a physical inertia is one (moments about three axes)
+        const Eigen::Vector3d moments = b.inertia.diagonal();
+        b.inertia = moments.asDiagonal();
+      }
     }
   }
   m.record_shapes();
