@@ -54,7 +54,7 @@ TEST(Attitude, RoundTrips) {
 }
 
 TEST(Spatial, AxisRotationOfAFrameMatchesTheRotationMatrixProduct) {
-  // forward_kinematics turns the joint frame A by multiply_by_axis_rotation: for the six signed
+  // forward_kinematics turns the joint frame A as multiply_by_axis_rotation does: for the six signed
   // coordinate axes two columns turn (no rotation matrix), for any other axis Rodrigues'
   // formula; both equal A * axis_angle_rotation(axis, q). Every entry on either side is a sum of
   // three products of numbers of size <= 1 after the rotation's own roundings: at most about six

@@ -23,6 +23,7 @@ enum class ErrorCode {
   massless_subtree,         ///< a moving joint (or the whole system) moves no mass
   bad_limits,               ///< lower limit above upper limit, or a negative rate/effort limit
   bad_value,                ///< any other out-of-range parameter of a builder
+  stale_shape,              ///< a body was written behind its recorded shape (Model::record_shapes)
 };
 
 /// Fixed text for an error code.
@@ -45,6 +46,7 @@ constexpr const char* describe(ErrorCode c) noexcept {
     case ErrorCode::massless_subtree: return "joint moves no mass (its whole subtree is massless)";
     case ErrorCode::bad_limits: return "joint limits are inconsistent";
     case ErrorCode::bad_value: return "parameter out of range";
+    case ErrorCode::stale_shape: return "body changed after its shape was recorded (call record_shapes())";
   }
   return "unknown error";
 }

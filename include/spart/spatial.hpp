@@ -2,7 +2,6 @@
 #pragma once
 
 #include "spart/config.hpp"
-#include "spart/model/body_shape.hpp"  // detail::coordinate_axis
 
 #include <Eigen/Geometry>
 
@@ -99,6 +98,21 @@ Matrix3<Scalar> axis_angle_rotation(const Vector3<Scalar>& axis, Scalar angle) n
 }
 
 namespace detail {
+/// Which coordinate axis a unit vector is: 0, 1, 2 for +x, +y, +z, 3, 4, 5 for -x, -y, -z,
+/// -1 for any other direction (exact comparison: only the axes a model states as such).
+template <class Scalar>
+int coordinate_axis(const Vector3<Scalar>& v) noexcept {
+  for (int a = 0; a < 3; ++a) {
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    if (v(i) == Scalar(0) && v(j) == Scalar(0)) {
+      if (v(a) == Scalar(1)) return a;
+      if (v(a) == Scalar(-1)) return a + 3;
+      return -1;
+    }
+  }
+  return -1;
+}
+
 /// out = A * (rotation by c = cos, s = sin about coordinate axis a): e_i -> c e_i + s e_j,
 /// e_j -> c e_j - s e_i with (a, i, j) cyclic; column a stays. (Inlined: forward kinematics
 /// calls it for the joint frames too, and out of line it cost 10 instructions a body.)

@@ -140,8 +140,8 @@ TEST(DynamicsRoutes, InertiaOnEveryCoordinateLayout) {
   std::mt19937 rng(8);
   for (const auto& t : topologies()) {
     ASSERT_EQ(expected.count(t.name), 1u) << t.name;
-    EXPECT_EQ(detail::coordinate_layout(random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames)), expected.at(t.name))
-        << t.name;
+    const ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
+    EXPECT_EQ(detail::coordinate_layout(m), expected.at(t.name)) << t.name;
   }
   const ModelXd forward = random_tree({0, 1, 2, 3, 4, 5, 6}, rng);
   ModelXd backward = forward;
@@ -184,8 +184,10 @@ TEST(DynamicsRoutes, FixedSizeInertiaEqualsRuntimeSized) {
   };
   const auto state = [&](const ModelXd& m) { return random_state(rng, m.num_coordinates(), m.num_links()); };
   const ModelXd serial = model("serial7"), serial_fixed = model("serial_with_fixed_joints"),
-                runs = model("arms_from_base_with_fixed"), tree = model("branched_mid_arm");
+                runs = model("arms_from_base_with_fixed"), tree = model("branched_mid_arm"),
+                shaped = model("serial7_shaped");
   expect_fixed_size_inertia_matches<7, 7>(serial, state(serial), "serial7");
+  expect_fixed_size_inertia_matches<7, 7>(shaped, state(shaped), "serial7_shaped");
   expect_fixed_size_inertia_matches<4, 6>(serial_fixed, state(serial_fixed), "serial_with_fixed_joints");
   expect_fixed_size_inertia_matches<5, 7>(runs, state(runs), "arms_from_base_with_fixed");
   expect_fixed_size_inertia_matches<8, 8>(tree, state(tree), "branched_mid_arm");

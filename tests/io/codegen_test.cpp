@@ -56,7 +56,8 @@ void check_model(const char* stem, const Generated& generated, const char* const
     const auto single = ns::make_model<float>();                                                     \
     const auto expected = runtime_model(stem).model.cast<float>();                                   \
     for (int i = 0; i < expected.num_bodies(); ++i)                                                  \
-      expect_same_body(single.body(i), expected.body(i), std::string(stem) + " float body " + std::to_string(i)); \
+    { expect_same_body(single.body(i), expected.body(i), std::string(stem) + " float body " + std::to_string(i)); \
+      EXPECT_EQ(single.shape(i), expected.shape(i)) << stem << " float body " << i; }                 \
   }
 SPART_GENERATED_MODELS
 #undef SPART_GENERATED

@@ -21,7 +21,8 @@ TEST(BodyShape, RecordsWhatTheNumbersState) {
   for (int a = 0; a < 3; ++a) {
     const Eigen::Matrix3d R = random_turn_about(a, rng);
     EXPECT_EQ(rotation_shape(R), a);
-    // Eigen's own rotation about a coordinate axis has the same exact structure
+    // Eigen's own rotation about a coordinate axis has the same exact structure for this angle (not
+    // for every angle: (1 - c) + c is not always exactly 1)
     EXPECT_EQ(rotation_shape(Eigen::AngleAxisd(0.3, Eigen::Vector3d::Unit(a)).toRotationMatrix().eval()), a);
     Eigen::Matrix3d off = R;
     off(a, (a + 1) % 3) = 1e-300;  // one entry not exactly zero: no shortcut
@@ -89,14 +90,35 @@ TEST(BodyShape, EditingForgetsAndSettingRecords) {
   EXPECT_TRUE(m.shape(5).recorded);
   EXPECT_TRUE(m.shape(5).com_frame_parallel);
 
-  // every conversion records what it builds
+  // record_shape(i) records one body
+  m.edit_body(4).inertia(0, 0) += 0.01;
+  EXPECT_FALSE(m.shape(4).recorded);
+  m.record_shape(4);
+  EXPECT_EQ(m.shape(4), recorded[4]);
+
+  // every conversion records what it builds (float keeps the zeros and ones: the same shapes)
   const auto single = m.cast<float>();
   const auto fixed = resize_model<7, 7>(m);
   ASSERT_TRUE(fixed.ok());
   for (int i = 0; i < m.num_bodies(); ++i) {
     EXPECT_EQ(fixed.value.shape(i), m.shape(i)) << i;
-    EXPECT_TRUE(single.shape(i).recorded) << i;
+    EXPECT_EQ(single.shape(i), m.shape(i)) << i;
   }
+}
+
+TEST(BodyShape, ValidateReportsABodyWrittenBehindItsRecord) {
+  std::mt19937 rng(9);
+  ModelXd m = random_tree({0, 1, 2, 3}, rng, JointMix::revolute, {}, Frames::shaped);
+  ASSERT_TRUE(validate(m).ok());
+  Body<double>& kept = m.edit_body(1);
+  m.record_shapes();
+  ASSERT_TRUE(m.shape(1).com_frame_parallel);
+  kept.R_com = random_rotation(rng);  // behind the record: body 1's CoM frame was parallel
+  const Error e = validate(m);
+  EXPECT_EQ(e.code, ErrorCode::stale_shape);
+  EXPECT_EQ(e.body, 1);
+  m.record_shapes();
+  EXPECT_TRUE(validate(m).ok());
 }
 
 /// Body poses by 4x4 transforms, straight from the frame conventions of model.hpp:
@@ -158,6 +180,40 @@ TEST(BodyShape, KinematicsWithAndWithoutRecordedShapesMatchTransforms) {
     expect_kinematics_match_transforms(model, s, std::string(t.name) + " recorded");
     for (int i = 0; i < model.num_bodies(); ++i) model.edit_body(i);  // forget every shape
     expect_kinematics_match_transforms(model, s, std::string(t.name) + " not recorded");
+  }
+}
+
+TEST(BodyShape, FixedSizeAndFloatKinematicsEqualTheRuntimeSizedOnShapedFrames) {
+  // The same recorded shortcuts at compile-time sizes and in float. Fixed vs runtime-sized: the
+  // same operations, to rounding order (1e-14 as above). Float: a few float ulps per product,
+  // 8 deep: <= 8 x 4 x 6e-8 = 2e-6 (measured ~3e-7).
+  std::mt19937 rng(10);
+  const ModelXd model = random_tree({0, 1, 2, 3, 4, 5, 6}, rng, JointMix::mixed, {}, Frames::shaped);
+  const State s = random_state(rng, model.num_coordinates());
+  KinematicsData<double, Dynamic, Dynamic> d(model);
+  forward_kinematics(model, d, s.R0, s.r0, s.qm);
+  link_inertias(model, d);
+  const auto fixed = resize_model<7, 7>(model);
+  ASSERT_TRUE(fixed.ok());
+  KinematicsData<double, 7, 7> df;
+  forward_kinematics(fixed.value, df, s.R0, s.r0, VectorN<double, 7>(s.qm));
+  link_inertias(fixed.value, df);
+  const auto single = fixed.value.cast<float>();
+  KinematicsData<float, 7, 7> ds;
+  forward_kinematics(single, ds, Eigen::Matrix3f(s.R0.cast<float>()), Eigen::Vector3f(s.r0.cast<float>()),
+                     VectorN<float, 7>(s.qm.cast<float>()));
+  link_inertias(single, ds);
+  for (int i = 0; i < model.num_bodies(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const std::string at = "body " + std::to_string(i);
+    SPART_EXPECT_NEAR_REL(df.R[k], d.R[k], kRouteRel, at + " fixed R");
+    SPART_EXPECT_NEAR_REL(df.r[k], d.r[k], kRouteRel, at + " fixed r");
+    SPART_EXPECT_NEAR_REL(df.inertia[k], d.inertia[k], kRouteRel, at + " fixed inertia");
+    const Eigen::Matrix3d R = ds.R[k].cast<double>(), inertia = ds.inertia[k].cast<double>();
+    const Eigen::Vector3d r = ds.r[k].cast<double>();
+    SPART_EXPECT_NEAR_REL(R, d.R[k], 2e-6, at + " float R");
+    SPART_EXPECT_NEAR_REL(r, d.r[k], 2e-6, at + " float r");
+    SPART_EXPECT_NEAR_REL(inertia, d.inertia[k], 2e-6, at + " float inertia");
   }
 }
 

@@ -94,7 +94,7 @@ inline ModelXd random_tree(const std::vector<int>& parents, std::mt19937& rng, J
       if (i % 4 == 2 || i % 4 == 3) b.R_joint = random_turn_about(i % 3, rng);
       if (i % 3 != 0) b.axis = (i % 6 < 3 ? 1.0 : -1.0) * Eigen::Vector3d::Unit((i / 3 + i) % 3);  // +y +z -z -x +x +y
       if (i % 2 == 1) b.R_com.setIdentity();
-      if (i % 2 == 0) {  // the diagonal of a physical inertia is one (moments about three axes)
+      if (i % 2 == 0) {  // the diagonal of a physical inertia is itself a physical inertia
         const Eigen::Vector3d moments = b.inertia.diagonal();
         b.inertia = moments.asDiagonal();
       }

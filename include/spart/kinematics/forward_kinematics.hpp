@@ -26,7 +26,8 @@ SPART_ALWAYS_INLINE void multiply_by_joint_frame(const Matrix3<Scalar>& A, const
 }
 
 /// A body's shape as forward_kinematics uses it: the recorded one, or else the joint axis and the
-/// CoM frame looked at now (the joint frame then taken as general: that check pays only once).
+/// CoM frame looked at now, as before shapes were recorded (the joint frame is then not
+/// examined: per call, recognizing it would cost about what it saves).
 template <class Scalar, int N, int NB>
 SPART_ALWAYS_INLINE BodyShape shape_for_call(const Model<Scalar, N, NB>& model, int i) noexcept {
   const Body<Scalar>& b = model.body(i);
@@ -58,7 +59,8 @@ SPART_ALWAYS_INLINE void move_joint_frame(const Matrix3<Scalar>& R_joint, const 
 
 /// Poses of every joint and link for the base pose (R0: base frame -> inertial, r0: base
 /// CoM, inertial) and joint variables qm. Outward pass over the tree, Eq. (2)-(3), (8).
-/// Non-finite inputs propagate as NaN to the outputs; nothing else happens.
+/// Non-finite inputs propagate (as NaN or infinity) to the outputs that depend on them; nothing
+/// else happens. Uses each body's recorded shape (spart/model/body_shape.hpp) where it has one.
 template <class Scalar, int N, int NB, class DerivedR, class Derivedr, class DerivedQ>
 void forward_kinematics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& data,
                         const Eigen::MatrixBase<DerivedR>& R0, const Eigen::MatrixBase<Derivedr>& r0,
@@ -111,7 +113,7 @@ void link_inertias(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, 
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& inertia = model.bodies()[k].inertia;
-    eigen_assert(!model.shape(i).inertia_diagonal || inertia.isDiagonal(Scalar(0)));  // written after recording
+    eigen_assert(!model.shape(i).inertia_diagonal || detail::off_diagonal_zero(inertia));  // written after recording
     if (model.shape(i).inertia_diagonal) detail::rotate_diagonal_to(data.R[k], inertia, data.inertia[k]);
     else detail::rotate_symmetric_to(data.R[k], inertia, data.inertia[k]);
   }

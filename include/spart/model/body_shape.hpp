@@ -3,7 +3,7 @@
 // parallel to the moved joint frame; a diagonal inertia), read off once, when the model is built.
 #pragma once
 
-#include "spart/config.hpp"
+#include "spart/spatial.hpp"  // detail::coordinate_axis
 
 namespace spart {
 
@@ -11,10 +11,10 @@ namespace spart {
 /// for forward_kinematics and link_inertias. Exact comparisons only: a shape is what the numbers
 /// state, so the shortcuts taken with it compute the same products (up to rounding order).
 struct BodyShape {
-  static constexpr signed char general = -1;
-  static constexpr signed char identity = 3;  ///< joint_frame: R_joint = 1
+  static constexpr signed char general = -1;  ///< joint_frame or axis: no shortcut
+  static constexpr signed char identity = 3;  ///< joint_frame: R_joint = 1 (for axis, 3 is -x)
   bool recorded = false;                ///< false: forward_kinematics looks at the body on every call
-  signed char joint_frame = general;    ///< identity, a rotation about x, y or z (0, 1, 2), or general
+  signed char joint_frame = general;    ///< identity, a rotation about x, y or z only (0, 1, 2), or general
   signed char axis = general;           ///< joint axis +x, +y, +z (0, 1, 2), -x, -y, -z (3, 4, 5), or general
   bool com_frame_parallel = false;      ///< R_com = 1
   bool inertia_diagonal = false;        ///< the inertia about the CoM has zeros off its diagonal
@@ -27,19 +27,11 @@ struct BodyShape {
 };
 
 namespace detail {
-/// Which coordinate axis a unit vector is: 0, 1, 2 for +x, +y, +z, 3, 4, 5 for -x, -y, -z,
-/// -1 for any other direction (exact comparison: only the axes a model states as such).
+/// True when every entry off the diagonal is exactly zero (an inertia about principal axes).
 template <class Scalar>
-int coordinate_axis(const Vector3<Scalar>& v) noexcept {
-  for (int a = 0; a < 3; ++a) {
-    const int i = (a + 1) % 3, j = (a + 2) % 3;
-    if (v(i) == Scalar(0) && v(j) == Scalar(0)) {
-      if (v(a) == Scalar(1)) return a;
-      if (v(a) == Scalar(-1)) return a + 3;
-      return -1;
-    }
-  }
-  return -1;
+bool off_diagonal_zero(const Matrix3<Scalar>& M) noexcept {
+  return M(0, 1) == Scalar(0) && M(0, 2) == Scalar(0) && M(1, 0) == Scalar(0) && M(1, 2) == Scalar(0) &&
+         M(2, 0) == Scalar(0) && M(2, 1) == Scalar(0);
 }
 
 /// BodyShape::identity for R = 1; a (0, 1, 2) when R turns only about coordinate axis a, that is
@@ -66,8 +58,7 @@ BodyShape shape_of(const Matrix3<Scalar>& R_joint, const Vector3<Scalar>& axis, 
   s.joint_frame = rotation_shape(R_joint);
   s.axis = static_cast<signed char>(coordinate_axis(axis));
   s.com_frame_parallel = R_com == Matrix3<Scalar>::Identity();
-  s.inertia_diagonal = inertia(0, 1) == Scalar(0) && inertia(0, 2) == Scalar(0) && inertia(1, 0) == Scalar(0) &&
-                       inertia(1, 2) == Scalar(0) && inertia(2, 0) == Scalar(0) && inertia(2, 1) == Scalar(0);
+  s.inertia_diagonal = off_diagonal_zero(inertia);
   return s;
 }
 }  // namespace detail

@@ -60,9 +60,11 @@ struct Body {
 /// coordinate, so every SPART link keeps its own index, frame and outputs.
 /// N and NB are compile-time sizes, or spart::Dynamic (then set at construction).
 /// Each body's shape (BodyShape: a joint frame that is the identity or a turn about x, y or z,
-/// a joint axis along x, y or z, a CoM frame parallel to the joint frame) is recorded with it,
-/// so that forward kinematics need not look for it on every call; bodies are written through
-/// set_body (records) or edit_body (forgets until record_shapes()), never behind the record's back.
+/// a joint axis along x, y or z, a CoM frame parallel to the joint frame, a diagonal inertia) is
+/// recorded with it, so that the kinematics need not look for it on every call (docs/kinematics.md,
+/// "Body shapes"); bodies are written through set_body (records) or edit_body (forgets until
+/// record_shape(i) or record_shapes()), never behind the record's back (validate() reports a
+/// stale record, debug builds assert).
 template <class Scalar_, int N_, int NB_ = N_>
 struct Model {
   using Scalar = Scalar_;
@@ -87,8 +89,8 @@ struct Model {
   const Body<Scalar>& base() const noexcept { return bodies_[0]; }
   const Body<Scalar>& body(int i) const noexcept { return bodies_[static_cast<std::size_t>(i)]; }
   /// Body i to edit (i = 0: the base). Forgets its recorded shape: forward kinematics then
-  /// looks at its frames on every call, as for a body never recorded, until record_shapes() or
-  /// set_body records it again. (Reading goes through body(i), which keeps the shape; a
+  /// looks at its frames on every call, as for a body never recorded, until record_shape(i),
+  /// record_shapes() or set_body records it again. (Reading goes through body(i), which keeps the shape; a
   /// reference from here written after record_shapes() is caught by an assertion in debug builds.)
   Body<Scalar>& edit_body(int i) noexcept {
     shapes_[static_cast<std::size_t>(i)] = BodyShape{};
@@ -102,10 +104,14 @@ struct Model {
   }
   /// What forward kinematics may skip for body i (BodyShape::recorded false: nothing recorded).
   const BodyShape& shape(int i) const noexcept { return shapes_[static_cast<std::size_t>(i)]; }
+  /// Record body i's shape (after edit_body(i): a payload's new mass and inertia, say).
+  void record_shape(int i) noexcept {
+    const auto k = static_cast<std::size_t>(i);
+    shapes_[k] = detail::shape_of(bodies_[k].R_joint, bodies_[k].axis, bodies_[k].R_com, bodies_[k].inertia);
+  }
   /// Record every body's shape (each model builder here calls it last). O(n), no allocation.
   void record_shapes() noexcept {
-    for (std::size_t k = 0; k < bodies_.size(); ++k)
-      shapes_[k] = detail::shape_of(bodies_[k].R_joint, bodies_[k].axis, bodies_[k].R_com, bodies_[k].inertia);
+    for (int i = 0; i < num_bodies(); ++i) record_shape(i);
   }
 
   Scalar total_mass() const noexcept {
@@ -131,7 +137,7 @@ struct Model {
 
  private:
   Array<Body<Scalar>, add_size(NB, 1)> bodies_{};
-  Array<BodyShape, add_size(NB, 1)> shapes_{};  // derived from bodies_: kept in step by edit_body, set_body
+  Array<BodyShape, add_size(NB, 1)> shapes_{};  // derived from bodies_: edit_body forgets, set_body and record_shape(s) record
   int num_coordinates_ = N == Dynamic ? 0 : N;
 };
 

@@ -74,7 +74,8 @@ Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptio
 }
 
 /// Check a model: regular numbering, coordinates, finite numbers, rotations, axes,
-/// masses and inertias, limits, and that every moving joint moves some mass.
+/// masses and inertias, limits, that every moving joint moves some mass, and that every
+/// recorded body shape still holds (stale_shape: a body written behind its record).
 /// Returns the first problem found (body index and field). Allocation-free for fixed
 /// sizes; O(number of bodies).
 template <class Scalar, int N, int NB>
@@ -86,6 +87,8 @@ Error validate(const Model<Scalar, N, NB>& m, ValidationOptions options = {}) no
   if (nb < 1 || nq < 0 || nq > nb - 1 || (N != Dynamic && nq != N)) return {ErrorCode::bad_size, -1, Field::none};
   if (m.base().parent != -1) return {ErrorCode::bad_parent, 0, Field::parent};
   if (Error e = validate_mass_properties(m.base(), 0, options)) return e;
+  if (m.shape(0).recorded && m.shape(0) != detail::shape_of(m.base().R_joint, m.base().axis, m.base().R_com, m.base().inertia))
+    return {ErrorCode::stale_shape, 0, Field::none};
 
   // Work arrays: on the stack for fixed sizes; a Dynamic model allocates them here
   // (validation runs when a model is built, never in a real-time call).
@@ -117,6 +120,8 @@ Error validate(const Model<Scalar, N, NB>& m, ValidationOptions options = {}) no
     if (ErrorCode c = detail::check_rotation(b.R_com); c != ErrorCode::none) return {c, i, Field::body_transform};
     if (!b.p_com.allFinite()) return {ErrorCode::non_finite, i, Field::body_transform};
     if (Error e = validate_mass_properties(b, i, options)) return e;
+    if (m.shape(i).recorded && m.shape(i) != detail::shape_of(b.R_joint, b.axis, b.R_com, b.inertia))
+      return {ErrorCode::stale_shape, i, Field::none};
     const JointLimits<Scalar>& l = b.limits;
     if (isnan(l.lower) || isnan(l.upper) || isnan(l.velocity) || isnan(l.effort) || l.lower > l.upper ||
         l.velocity < Scalar(0) || l.effort < Scalar(0))

@@ -39,7 +39,8 @@ Model<Scalar, N, N> chain_model(int n = N, const ChainSpec& spec = {}) {
     b.coordinate = i - 1;
     b.axis = Vector3<Scalar>::UnitZ();
     const double turn = i == 1 ? 0.0 : (i % 2 == 0 ? -1.0 : 1.0) * 1.5707963267948966;  // z -> y -> z
-    b.R_joint = Eigen::AngleAxis<Scalar>(s(turn), Vector3<Scalar>::UnitX()).toRotationMatrix();
+    // (in double and rounded: float's own cos(pi/2) path leaves R(0, 0) = 1 - 2^-24, not a turn about x)
+    b.R_joint = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX()).toRotationMatrix().cast<Scalar>();
     b.p_joint = Vector3<Scalar>(s(i == 1 ? spec.base_half_size : 0.5 * l), Scalar(0), Scalar(0));
     b.p_com = Vector3<Scalar>(s(0.5 * l), Scalar(0), Scalar(0));
     b.mass = s(m);
