@@ -185,8 +185,8 @@ TEST(BodyShape, KinematicsWithAndWithoutRecordedShapesMatchTransforms) {
 
 TEST(BodyShape, FixedSizeAndFloatKinematicsEqualTheRuntimeSizedOnShapedFrames) {
   // The same recorded shortcuts at compile-time sizes and in float. Fixed vs runtime-sized: the
-  // same operations, to rounding order (1e-14 as above). Float: a few float ulps per product,
-  // 8 deep: <= 8 x 4 x 6e-8 = 2e-6 (measured ~3e-7).
+  // same operations, to rounding order (1e-14 as above; measured: bit-identical). Float: a few
+  // float ulps per product, 8 deep: <= 8 x 4 x 6e-8 = 2e-6 (measured 2.5e-7).
   std::mt19937 rng(10);
   const ModelXd model = random_tree({0, 1, 2, 3, 4, 5, 6}, rng, JointMix::mixed, {}, Frames::shaped);
   const State s = random_state(rng, model.num_coordinates());

@@ -32,7 +32,7 @@ template <class Scalar, int N, int NB>
 SPART_ALWAYS_INLINE BodyShape shape_for_call(const Model<Scalar, N, NB>& model, int i) noexcept {
   const Body<Scalar>& b = model.body(i);
   BodyShape s = model.shape(i);
-  eigen_assert(!s.recorded || s == shape_of(b.R_joint, b.axis, b.R_com, b.inertia));  // a body written after recording
+  eigen_assert(model.shape_holds(i));  // a body written behind its record
   if (EIGEN_PREDICT_FALSE(!s.recorded)) {
     s.axis = static_cast<signed char>(coordinate_axis(b.axis));
     s.com_frame_parallel = b.R_com == Matrix3<Scalar>::Identity();
@@ -113,7 +113,7 @@ void link_inertias(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, 
   for (int i = 0; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& inertia = model.bodies()[k].inertia;
-    eigen_assert(!model.shape(i).inertia_diagonal || detail::off_diagonal_zero(inertia));  // written after recording
+    eigen_assert(model.shape_holds(i));  // a body written behind its record
     if (model.shape(i).inertia_diagonal) detail::rotate_diagonal_to(data.R[k], inertia, data.inertia[k]);
     else detail::rotate_symmetric_to(data.R[k], inertia, data.inertia[k]);
   }

@@ -98,17 +98,16 @@ struct Model {
   }
   /// Replace body i and record its shape.
   void set_body(int i, const Body<Scalar>& b) noexcept {
-    const auto k = static_cast<std::size_t>(i);
-    bodies_[k] = b;
-    shapes_[k] = detail::shape_of(b.R_joint, b.axis, b.R_com, b.inertia);
+    bodies_[static_cast<std::size_t>(i)] = b;
+    record_shape(i);
   }
   /// What forward kinematics may skip for body i (BodyShape::recorded false: nothing recorded).
   const BodyShape& shape(int i) const noexcept { return shapes_[static_cast<std::size_t>(i)]; }
   /// Record body i's shape (after edit_body(i): a payload's new mass and inertia, say).
-  void record_shape(int i) noexcept {
-    const auto k = static_cast<std::size_t>(i);
-    shapes_[k] = detail::shape_of(bodies_[k].R_joint, bodies_[k].axis, bodies_[k].R_com, bodies_[k].inertia);
-  }
+  void record_shape(int i) noexcept { shapes_[static_cast<std::size_t>(i)] = shape_now(i); }
+  /// False when body i's recorded shape is not what its numbers state any more (the body was
+  /// written behind the record); true for a body without one. validate() and debug asserts.
+  bool shape_holds(int i) const noexcept { return !shape(i).recorded || shape(i) == shape_now(i); }
   /// Record every body's shape (each model builder here calls it last). O(n), no allocation.
   void record_shapes() noexcept {
     for (int i = 0; i < num_bodies(); ++i) record_shape(i);
@@ -139,6 +138,11 @@ struct Model {
   Array<Body<Scalar>, add_size(NB, 1)> bodies_{};
   Array<BodyShape, add_size(NB, 1)> shapes_{};  // derived from bodies_: edit_body forgets, set_body and record_shape(s) record
   int num_coordinates_ = N == Dynamic ? 0 : N;
+
+  BodyShape shape_now(int i) const noexcept {
+    const Body<Scalar>& b = body(i);
+    return detail::shape_of(b.R_joint, b.axis, b.R_com, b.inertia);
+  }
 };
 
 template <class Scalar> using ModelX = Model<Scalar, Dynamic, Dynamic>;

@@ -87,8 +87,7 @@ Error validate(const Model<Scalar, N, NB>& m, ValidationOptions options = {}) no
   if (nb < 1 || nq < 0 || nq > nb - 1 || (N != Dynamic && nq != N)) return {ErrorCode::bad_size, -1, Field::none};
   if (m.base().parent != -1) return {ErrorCode::bad_parent, 0, Field::parent};
   if (Error e = validate_mass_properties(m.base(), 0, options)) return e;
-  if (m.shape(0).recorded && m.shape(0) != detail::shape_of(m.base().R_joint, m.base().axis, m.base().R_com, m.base().inertia))
-    return {ErrorCode::stale_shape, 0, Field::none};
+  if (!m.shape_holds(0)) return {ErrorCode::stale_shape, 0, Field::none};
 
   // Work arrays: on the stack for fixed sizes; a Dynamic model allocates them here
   // (validation runs when a model is built, never in a real-time call).
@@ -120,8 +119,7 @@ Error validate(const Model<Scalar, N, NB>& m, ValidationOptions options = {}) no
     if (ErrorCode c = detail::check_rotation(b.R_com); c != ErrorCode::none) return {c, i, Field::body_transform};
     if (!b.p_com.allFinite()) return {ErrorCode::non_finite, i, Field::body_transform};
     if (Error e = validate_mass_properties(b, i, options)) return e;
-    if (m.shape(i).recorded && m.shape(i) != detail::shape_of(b.R_joint, b.axis, b.R_com, b.inertia))
-      return {ErrorCode::stale_shape, i, Field::none};
+    if (!m.shape_holds(i)) return {ErrorCode::stale_shape, i, Field::none};
     const JointLimits<Scalar>& l = b.limits;
     if (isnan(l.lower) || isnan(l.upper) || isnan(l.velocity) || isnan(l.effort) || l.lower > l.upper ||
         l.velocity < Scalar(0) || l.effort < Scalar(0))
