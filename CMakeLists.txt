@@ -1,5 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
-project(spart VERSION 0.1.0 DESCRIPTION "Kinematics, dynamics and control of spacecraft-manipulator systems" LANGUAGES CXX)
+# One version: spart/version.hpp's macros, read here for the CMake package.
+foreach(part MAJOR MINOR PATCH)
+  file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/include/spart/version.hpp line REGEX "^#define SPART_VERSION_${part} [0-9]+$")
+  string(REGEX MATCH "[0-9]+$" spart_version_${part} "${line}")
+  if(spart_version_${part} STREQUAL "")
+    message(FATAL_ERROR "spart: no SPART_VERSION_${part} in include/spart/version.hpp")
+  endif()
+endforeach()
+project(spart VERSION ${spart_version_MAJOR}.${spart_version_MINOR}.${spart_version_PATCH} DESCRIPTION "Kinematics, dynamics and control of spacecraft-manipulator systems" LANGUAGES CXX)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -97,11 +97,12 @@ if(SPART_TEST_DOC_SNIPPETS)
 endif()
 
 # The core's constraints: no heap allocation in any call, and no exceptions or RTTI needed.
-# Both are properties of the code, not of the optimization level or the target (Eigen picks its
-# temporaries at compile time), and the sanitizer and aarch64 presets run the same algorithms in
-# the main suite: they turn them off (SPART_TEST_CONSTRAINTS=OFF) to save CI a third of their
-# builds; every other build, and so CI's release run, has them (the Cortex-M images are built
-# with -fno-exceptions -fno-rtti as well).
+# Both are properties of the code, not of the compiler, the optimization level or the target
+# (Eigen picks its temporaries at compile time), and their translation units instantiate every
+# algorithm and controller: CI builds them once, in the sanitizer preset (clang, whose front end
+# compiles them about three times faster than GCC's), where they also run under AddressSanitizer
+# and UBSan; the release and aarch64 presets turn them off (SPART_TEST_CONSTRAINTS=OFF). The
+# Cortex-M images are built with -fno-exceptions -fno-rtti and checked for heap symbols as well.
 option(SPART_TEST_CONSTRAINTS "Build the no-allocation and no-exceptions tests" ON)
 if(SPART_TEST_CONSTRAINTS)
   # No heap allocation in any call: its own executable, because it replaces the
@@ -209,7 +210,7 @@ if(TARGET spart_cli)
     get_filename_component(stem ${model} NAME_WE)
     string(MAKE_C_IDENTIFIER "urdf_${stem}" id)
     add_custom_command(OUTPUT ${generated_dir}/${id}.hpp
-      COMMAND spart_cli codegen ${model} --name ${id} -o ${generated_dir}/${id}.hpp --spart-inertia --quiet
+      COMMAND spart_cli codegen ${model} --name ${id} -o ${generated_dir}/${id}.hpp --quiet
       DEPENDS spart_cli ${model} VERBATIM)
     list(APPEND generated_headers ${generated_dir}/${id}.hpp)
     string(PREPEND generated_list "#include \"${id}.hpp\"\n")
@@ -253,6 +254,7 @@ if(TARGET spart_cli)
   add_executable(spart_cli_test cli/spart_cli_test.cpp)
   target_link_libraries(spart_cli_test PRIVATE spart_test_support GTest::gtest_main)
   target_compile_definitions(spart_cli_test PRIVATE SPART_CLI="$<TARGET_FILE:spart_cli>"
+    SPART_PACKAGE_VERSION="${PROJECT_VERSION}"
     $<$<TARGET_EXISTS:spart_bench>:SPART_HAVE_BENCH>)
   add_dependencies(spart_cli_test spart_cli)
   gtest_discover_tests(spart_cli_test DISCOVERY_TIMEOUT 60)

@@ -14,13 +14,16 @@ enum class ErrorCode {
   non_finite,               ///< NaN or infinity in a number
   negative_mass,
   inertia_not_symmetric,
-  inertia_not_positive_definite,
+  inertia_not_positive_definite,  ///< a principal moment is zero (positive semi-definite only)
+  inertia_indefinite,       ///< a principal moment is negative beyond round-off
+  inertia_point_mass,       ///< mass but no rotational inertia
   inertia_triangle_inequality,
   inertia_without_mass,     ///< zero mass but non-zero rotational inertia
   zero_axis,                ///< a moving joint's axis has (near) zero length
   axis_not_unit,            ///< a moving joint's axis is not of unit length (builders normalize)
   not_a_rotation,           ///< a fixed transform's rotation part is not orthonormal with det +1
   massless_subtree,         ///< a moving joint (or the whole system) moves no mass
+  joint_moves_no_inertia,   ///< a moving joint's column of H is zero (a point mass on its axis)
   bad_limits,               ///< lower limit above upper limit, or a negative rate/effort limit
   bad_value,                ///< any other out-of-range parameter of a builder
   stale_shape,              ///< a body was written behind its recorded shape (Model::record_shapes)
@@ -37,13 +40,17 @@ constexpr const char* describe(ErrorCode c) noexcept {
     case ErrorCode::non_finite: return "number is NaN or infinite";
     case ErrorCode::negative_mass: return "mass is negative";
     case ErrorCode::inertia_not_symmetric: return "inertia matrix is not symmetric";
-    case ErrorCode::inertia_not_positive_definite: return "inertia matrix is not positive definite";
+    case ErrorCode::inertia_not_positive_definite: return "inertia matrix is not positive definite (a principal moment is zero)";
+    case ErrorCode::inertia_indefinite: return "inertia matrix has a negative principal moment";
+    case ErrorCode::inertia_point_mass: return "a point mass (mass without rotational inertia)";
     case ErrorCode::inertia_triangle_inequality: return "principal moments of inertia violate the triangle inequality";
     case ErrorCode::inertia_without_mass: return "body has rotational inertia but zero mass";
     case ErrorCode::zero_axis: return "joint axis has zero length";
     case ErrorCode::axis_not_unit: return "joint axis is not a unit vector";
     case ErrorCode::not_a_rotation: return "rotation matrix is not orthonormal with determinant +1";
     case ErrorCode::massless_subtree: return "joint moves no mass (its whole subtree is massless)";
+    case ErrorCode::joint_moves_no_inertia:
+      return "it moves no inertia (all the mass it carries lies on its axis): H would be singular";
     case ErrorCode::bad_limits: return "joint limits are inconsistent";
     case ErrorCode::bad_value: return "parameter out of range";
     case ErrorCode::stale_shape: return "body changed after its shape was recorded (call record_shapes())";

@@ -260,7 +260,7 @@ int run(const Options& options, const std::string& format) {
     add_dynamic_chain(cases, options.with_float);
   }
   for (const std::string& path : options.models)
-    add_file_cases(cases, path, options.spart_inertia, options.with_float, errors);
+    add_file_cases(cases, path, options.strict_inertia, options.with_float, errors);
   cases.erase(std::remove_if(cases.begin(), cases.end(),
                              [&](const Case& c) {
                                return (!options.pinocchio && c.info.library == "pinocchio") ||
@@ -340,7 +340,7 @@ int run(const Options& options, const std::string& format) {
   machine["date"] = utc_now();
   machine["compiler"] = __VERSION__;
   machine["flags"] = SPART_BENCH_FLAGS;
-  machine["spart"] = std::to_string(SPART_VERSION_MAJOR) + "." + std::to_string(SPART_VERSION_MINOR) + "." + std::to_string(SPART_VERSION_PATCH);
+  machine["spart"] = spart::version;
   machine["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                      std::to_string(EIGEN_MINOR_VERSION);
   if (pinocchio_available()) machine["pinocchio"] = pinocchio_version();

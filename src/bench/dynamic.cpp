@@ -17,10 +17,10 @@ void add_dynamic_chain(std::vector<Case>& cases, bool with_float) {
   if (with_float) add_cases(cases, info, chain_model<float, Dynamic>(7), state);
 }
 
-bool add_file_cases(std::vector<Case>& cases, const std::string& path, bool spart_inertia, bool with_float,
+bool add_file_cases(std::vector<Case>& cases, const std::string& path, bool strict_inertia, bool with_float,
                     std::vector<std::string>& errors) {
   io::UrdfOptions urdf;
-  urdf.spart_mass_properties = spart_inertia;
+  urdf.strict_mass_properties = strict_inertia;
   auto loaded = io::load_model_file(path, urdf);
   if (!loaded.ok()) {
     errors.push_back(loaded.error);

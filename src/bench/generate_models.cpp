@@ -1,6 +1,6 @@
 // Build-time helper of `spart bench`: writes the fixed-size model headers of the benchmark's
 // URDF models (the `spart` command cannot: it contains the benchmark that includes them).
-//   spart_bench_codegen MODEL NAME OUTPUT   (SPART's mass-property check, as `--spart-inertia`)
+//   spart_bench_codegen MODEL NAME OUTPUT   (the default mass-property check)
 #include "spart/io/codegen.hpp"
 #include "spart/io/load.hpp"
 
@@ -14,7 +14,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   spart::io::UrdfOptions options;
-  options.spart_mass_properties = true;
   const auto loaded = spart::io::load_model_file(argv[1], options);
   if (!loaded.ok()) {
     std::fprintf(stderr, "spart_bench_codegen: %s\n", loaded.error.c_str());

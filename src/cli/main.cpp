@@ -8,6 +8,7 @@
 #include "spart/io/codegen.hpp"
 #include "spart/io/evaluate.hpp"
 #include "spart/io/load.hpp"
+#include "spart/version.hpp"
 #ifdef SPART_HAVE_BENCH
 #include "spart/bench/bench.hpp"
 #endif
@@ -234,17 +235,24 @@ int codegen(const std::string& model_path, const spart::io::UrdfOptions& options
 int main(int argc, char** argv) {
   CLI::App app{"spart: kinematics and dynamics of spacecraft with robotic arms"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("spart ") + spart::version, "print the version and exit");
   std::string model;
   bool json = false;
   spart::io::UrdfOptions urdf;
   const std::string model_help = "URDF file (.urdf) or SPART robot struct (.json)";
-  const std::string spart_inertia_help =
-      "accept the mass properties SPART accepts (positive semi-definite inertia, e.g. planar bodies with only "
-      "I_zz; inertia on massless links), with a warning for each";
+  // Mass properties (docs/urdf.md): the default loads what real robot files contain, with a
+  // warning per link; --strict-inertia refuses it. --spart-inertia, once needed for SPART's
+  // models, is the default now: accepted so that no command line breaks.
+  auto mass_property_flags = [](CLI::App* cmd, bool& strict) {
+    cmd->add_flag("--strict-inertia", strict,
+                  "refuse point masses, inertias that are only positive semi-definite or violate the triangle "
+                  "inequality, and inertia on massless links (by default they load, with a warning for each)");
+    cmd->add_flag("--spart-inertia", "load mass properties as SPART does: the default (kept for old command lines)");
+  };
   CLI::App* info_cmd = app.add_subcommand("info", "bodies, joints, masses, limits and the order of the coordinates");
   info_cmd->add_option("MODEL", model, model_help)->required();
   info_cmd->add_flag("--json", json, "print JSON instead of a table");
-  info_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  mass_property_flags(info_cmd, urdf.strict_mass_properties);
   info_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
   std::string state;
@@ -254,7 +262,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um u0dot umdot wF0 wFm tau0 taum)")
       ->required();
   eval_cmd->add_option("--what", what, "only these outputs (comma-separated SPART names)")->delimiter(',');
-  eval_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  mass_property_flags(eval_cmd, urdf.strict_mass_properties);
   eval_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
   std::string name, output;
@@ -263,7 +271,7 @@ int main(int argc, char** argv) {
   codegen_cmd->add_option("MODEL", model, model_help)->required();
   codegen_cmd->add_option("--name", name, "C++ namespace of the generated model")->required();
   codegen_cmd->add_option("-o,--output", output, "header to write ('-' for standard output)")->required();
-  codegen_cmd->add_flag("--spart-inertia", urdf.spart_mass_properties, spart_inertia_help);
+  mass_property_flags(codegen_cmd, urdf.strict_mass_properties);
   codegen_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
 #ifdef SPART_HAVE_BENCH
@@ -286,7 +294,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--csv", bench_csv, "print CSV (one row per case)");
   bench_cmd->add_flag("--no-float", no_float, "double only");
   bench_cmd->add_flag("--no-pinocchio", no_pinocchio, "spart only, also when built with Pinocchio");
-  bench_cmd->add_flag("--spart-inertia", bench.spart_inertia, spart_inertia_help);
+  mass_property_flags(bench_cmd, bench.strict_inertia);
 #endif
 
   try {

@@ -181,17 +181,7 @@ NamedModel read_robot(const json& top) {
                                                                       : "joint " + std::to_string(k + 1));
   }
   out.model.record_shapes();
-  if (const Error e = validate(out.model, ValidationOptions{false})) throw ReadError{format_error(e, out)};
-  if (const std::string big = check_magnitudes(out); !big.empty()) throw ReadError{big};
   return out;
-}
-
-std::vector<std::string> strict_mass_warnings(const NamedModel& named) {
-  std::vector<std::string> w;
-  for (int i = 0; i < named.model.num_bodies(); ++i)
-    if (const Error e = validate_mass_properties(named.model.body(i), i))
-      w.push_back(format_error(e, named) + " (accepted as SPART does)");
-  return w;
 }
 
 }  // namespace
@@ -220,13 +210,15 @@ std::string format_error(const Error& error, const NamedModel& named) {
 
 std::string check_magnitudes(const NamedModel& named) {
   const ModelXd& m = named.model;
-  auto big = [](const auto& x) { return !(x.cwiseAbs().maxCoeff() <= max_model_magnitude); };
+  // Finite numbers only: NaN and infinity are validate()'s (non_finite).
+  auto huge = [](double x) { return std::isfinite(x) && std::abs(x) > max_model_magnitude; };
+  auto big = [&](const auto& x) { return x.unaryExpr(huge).any(); };
   for (int i = 0; i < m.num_bodies(); ++i) {
     const Body<double>& b = m.body(i);
     Field f = Field::none;
     if (i > 0 && big(b.p_joint)) f = Field::joint_transform;
     else if (i > 0 && big(b.p_com)) f = Field::body_transform;
-    else if (!(std::abs(b.mass) <= max_model_magnitude)) f = Field::mass;
+    else if (huge(b.mass)) f = Field::mass;
     else if (big(b.inertia)) f = Field::inertia;
     if (f != Field::none)
       return format_error({ErrorCode::bad_value, i, f}, named) + " (a number beyond 1e15 in magnitude)";
@@ -234,12 +226,14 @@ std::string check_magnitudes(const NamedModel& named) {
   return {};
 }
 
-Loaded<NamedModel> robot_from_json_text(const std::string& text) {
+Loaded<NamedModel> robot_from_json_text(const std::string& text, const RobotJsonOptions& options) {
   Loaded<NamedModel> out;
   try {
     const json top = json::parse(text);
     out.value = read_robot(top);
-    out.warnings = strict_mass_warnings(out.value);
+    MassPropertyReport checked = check_model(out.value, options.strict_mass_properties);
+    if (!checked.error.empty()) throw ReadError{checked.error};
+    out.warnings = std::move(checked.warnings);
   } catch (const ReadError& e) {
     out.error = e.message;
   } catch (const json::exception& e) {
@@ -248,7 +242,7 @@ Loaded<NamedModel> robot_from_json_text(const std::string& text) {
   return out;
 }
 
-Loaded<NamedModel> robot_from_json_file(const std::string& path) {
+Loaded<NamedModel> robot_from_json_file(const std::string& path, const RobotJsonOptions& options) {
   Loaded<NamedModel> out;
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buf;
@@ -256,7 +250,7 @@ Loaded<NamedModel> robot_from_json_file(const std::string& path) {
     out.error = "cannot read '" + path + "'";
     return out;
   }
-  out = robot_from_json_text(buf.str());
+  out = robot_from_json_text(buf.str(), options);
   if (!out.ok()) out.error = path + ": " + out.error;
   return out;
 }

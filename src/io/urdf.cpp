@@ -1,8 +1,8 @@
 // URDF -> spart::io::NamedModel with urdfdom (docs/urdf.md).
 //
-// Steps: guard the input (regular file, size, nesting depth) before any parser sees it;
-// read the document with TinyXML (urdfdom's own parser) for what urdfdom drops: the
-// document order of joints (urdf2robot numbers children in that order) and the <axis> of
+// Steps: guard the input (regular file, size, NUL bytes); check with expat that it is
+// well-formed XML within the nesting and element limits; read the document with TinyXML
+// (urdfdom's own parser) for what urdfdom drops: the document order of joints (urdf2robot numbers children in that order) and the <axis> of
 // fixed joints (SPART reports it in `e`); check on it that the joints form a tree; give
 // revolute/prismatic joints without <limit> (SPART's models) a placeholder one; parse with
 // urdfdom while capturing its log (it logs and goes on after some errors); then number the
@@ -12,10 +12,10 @@
 #include "spart/model/validate.hpp"
 
 #include <console_bridge/console.h>
+#include <expat.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -35,79 +35,91 @@ struct UrdfError {
   std::string message;
 };
 
-/// Checks on the raw text before any parser sees it: TinyXML (urdfdom's parser) recurses once
-/// per nesting level, keeps every element in memory and reads past some malformed constructs.
-/// Allowed: elements (quoted attribute values may hold '>'), comments, CDATA inside elements,
-/// one <?xml ...?> declaration before the root element, white space outside it. "" when fine.
-std::string check_structure(const std::string& s, const UrdfOptions& options) {
-  const std::size_t n = s.size();
-  auto line = [&](std::size_t at) {
-    return std::to_string(1 + std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-  };
-  auto starts = [&](std::size_t at, const char* text) { return s.compare(at, std::char_traits<char>::length(text), text) == 0; };
-  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  int depth = 0;
-  long elements = 0;
-  bool declaration = false, root_closed = false;
-  std::size_t i = starts(0, "\xEF\xBB\xBF") ? 3 : 0;  // UTF-8 byte-order mark
-  while (i < n) {
-    if (s[i] != '<') {
-      if (depth == 0 && !space(s[i])) return "text outside the root element (line " + line(i) + ")";
-      ++i;
-      continue;
-    }
-    const std::size_t at = i;
-    auto skip_past = [&](const char* end) {
-      const std::size_t found = s.find(end, i);
-      if (found == std::string::npos) return false;
-      i = found + std::char_traits<char>::length(end);
-      return true;
-    };
-    if (starts(i, "<!--")) {
-      if (!skip_past("-->")) return "unterminated comment (line " + line(at) + ")";
-      continue;
-    }
-    if (starts(i, "<![CDATA[")) {
-      if (depth == 0) return "CDATA outside the root element (line " + line(at) + ")";
-      if (!skip_past("]]>")) return "unterminated CDATA (line " + line(at) + ")";
-      continue;
-    }
-    if (starts(i, "<?")) {
-      if (!starts(i, "<?xml") || declaration || elements > 0)
-        return "processing instruction (line " + line(at) + "): a URDF has only the <?xml ...?> declaration, first";
-      declaration = true;
-      if (!skip_past(">")) return "unterminated declaration (line " + line(at) + ")";  // where TinyXML ends it
-      continue;
-    }
-    if (starts(i, "<!")) return "<!DOCTYPE or another declaration (line " + line(at) + "): not supported in a URDF";
-    if (starts(i, "</")) {
-      if (depth == 0) return "closing tag without an open element (line " + line(at) + ")";
-      if (!skip_past(">")) return "unterminated closing tag (line " + line(at) + ")";
-      if (--depth == 0) root_closed = true;
-      continue;
-    }
-    const unsigned char first = static_cast<unsigned char>(i + 1 < n ? s[i + 1] : ' ');
-    if (!(std::isalpha(first) || first == '_' || first == ':' || first >= 0x80))
-      return "'<' not followed by an element name (line " + line(at) + ")";
-    if (root_closed) return "a second root element (line " + line(at) + ")";
-    char quote = 0;
-    std::size_t j = i + 1;
-    for (; j < n; ++j) {
-      if (quote) { if (s[j] == quote) quote = 0; }
-      else if (s[j] == '"' || s[j] == '\'') quote = s[j];
-      else if (s[j] == '>') break;
-    }
-    if (j == n) return "unterminated tag (line " + line(at) + ")";
-    if (++elements > options.max_elements) return "more than " + std::to_string(options.max_elements) + " XML elements";
-    if (depth + 1 > options.max_depth)
-      return "XML elements nested deeper than " + std::to_string(options.max_depth) + " levels (line " + line(at) + ")";
-    if (s[j - 1] != '/') ++depth;
-    else if (depth == 0) root_closed = true;
-    i = j + 1;
+/// The document read by expat, a conforming XML parser, before TinyXML (urdfdom's parser)
+/// sees it: TinyXML is lenient (it reads an unquoted attribute value, passes an undefined
+/// entity through into a name, reads past other constructs that are not XML), recurses once per
+/// nesting level and keeps every element in memory. expat streams (no recursion) and refuses
+/// anything that is not well-formed; its handlers add the guards TinyXML needs (nesting depth,
+/// element count) and refuse what a URDF does not use: a document type declaration (entities)
+/// and processing instructions (expat reads the leading <?xml ...?> declaration itself).
+/// "" when fine.
+class XmlCheck {
+ public:
+  explicit XmlCheck(const UrdfOptions& options) : options_(options), parser_(XML_ParserCreate(nullptr)) {}
+  ~XmlCheck() {
+    if (parser_) XML_ParserFree(parser_);
   }
-  if (depth > 0) return "unterminated element at the end of the document";
-  return {};
-}
+  XmlCheck(const XmlCheck&) = delete;
+  XmlCheck& operator=(const XmlCheck&) = delete;
+
+  std::string operator()(const std::string& text) {
+    if (!parser_) return "could not create the XML parser (out of memory)";
+    XML_SetUserData(parser_, this);
+    XML_SetElementHandler(parser_, start_element, end_element);
+    XML_SetStartDoctypeDeclHandler(parser_, doctype);
+    XML_SetProcessingInstructionHandler(parser_, instruction);
+    // In pieces: XML_Parse takes an int length, UrdfOptions::max_bytes need not fit one.
+    constexpr std::size_t piece = std::size_t(1) << 20;
+    std::size_t at = 0;
+    do {
+      const std::size_t length = std::min(piece, text.size() - at);
+      const bool last = at + length == text.size();
+      if (XML_Parse(parser_, text.data() + at, static_cast<int>(length), last) != XML_STATUS_OK) {
+        if (!problem_.empty()) return problem_;
+        return "malformed XML at line " + std::to_string(XML_GetCurrentLineNumber(parser_)) + ", column " +
+               std::to_string(XML_GetCurrentColumnNumber(parser_) + 1) + ": " +
+               XML_ErrorString(XML_GetErrorCode(parser_)) + excerpt(text, XML_GetCurrentByteIndex(parser_));
+      }
+      at += length;
+    } while (at < text.size());
+    return {};
+  }
+
+ private:
+  /// " at '...'": up to 24 bytes of the input from where expat stopped, to the end of the line,
+  /// bytes outside printable ASCII as \xHH.
+  static std::string excerpt(const std::string& text, XML_Index at) {
+    if (at < 0 || static_cast<std::size_t>(at) >= text.size()) return {};
+    std::string shown;
+    for (std::size_t k = static_cast<std::size_t>(at); k < text.size() && k < static_cast<std::size_t>(at) + 24; ++k) {
+      const unsigned char c = static_cast<unsigned char>(text[k]);
+      if (c == '\n' || c == '\r') break;
+      if (c >= 0x20 && c < 0x7F) {
+        shown += static_cast<char>(c);
+      } else {
+        static const char hex[] = "0123456789ABCDEF";
+        shown += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+      }
+    }
+    return shown.empty() ? std::string() : " at '" + shown + "'";
+  }
+  static XmlCheck& self(void* data) { return *static_cast<XmlCheck*>(data); }
+  void stop(const std::string& what) {
+    problem_ = "malformed XML: " + what + " (line " + std::to_string(XML_GetCurrentLineNumber(parser_)) + ")";
+    XML_StopParser(parser_, XML_FALSE);
+  }
+  static void start_element(void* data, const XML_Char*, const XML_Char**) {
+    XmlCheck& c = self(data);
+    if (++c.elements_ > c.options_.max_elements)
+      return c.stop("more than " + std::to_string(c.options_.max_elements) + " XML elements");
+    if (++c.depth_ > c.options_.max_depth)
+      c.stop("XML elements nested deeper than " + std::to_string(c.options_.max_depth) + " levels");
+  }
+  static void end_element(void* data, const XML_Char*) { --self(data).depth_; }
+  static void doctype(void* data, const XML_Char*, const XML_Char*, const XML_Char*, int) {
+    self(data).stop("<!DOCTYPE ...> (entity declarations) is not supported in a URDF");
+  }
+  static void instruction(void* data, const XML_Char* target, const XML_Char*) {
+    self(data).stop(std::string("processing instruction <?") + target +
+                    " ...?>: a URDF has only the <?xml ...?> declaration, first");
+  }
+
+  const UrdfOptions& options_;
+  XML_Parser parser_;
+  int depth_ = 0;
+  long elements_ = 0;
+  std::string problem_;
+};
 
 /// Collects what urdfdom logs while it parses. console_bridge's handler is process-wide: the
 /// capture takes a lock (one load at a time captures), passes messages from anywhere but
@@ -476,7 +488,7 @@ Loaded<NamedModel> load(const std::string& xml, const UrdfOptions& limits) {
       throw UrdfError{"the document is " + std::to_string(xml.size()) + " bytes; the limit is " +
                       std::to_string(limits.max_bytes)};
     if (xml.find('\0') != std::string::npos) throw UrdfError{"the document contains a NUL byte (not XML text)"};
-    if (const std::string bad = check_structure(xml, limits); !bad.empty()) throw UrdfError{"malformed XML: " + bad};
+    if (const std::string bad = XmlCheck(limits)(xml); !bad.empty()) throw UrdfError{bad};
     DocumentFacts facts;
     const std::string prepared = prepare(xml, facts);
     {
@@ -490,18 +502,9 @@ Loaded<NamedModel> load(const std::string& xml, const UrdfOptions& limits) {
       for (const std::string& w : log.warnings) out.warnings.push_back(w);
     }
     out.value = build(*urdf, facts, out.warnings);
-    if (const std::string big = check_magnitudes(out.value); !big.empty()) throw UrdfError{big};
-    const bool strict = !limits.spart_mass_properties;
-    if (const Error e = validate(out.value.model, ValidationOptions{strict})) {
-      std::string message = format_error(e, out.value);
-      if (strict && (e.field == Field::inertia))
-        message += " (to load it as SPART does: --spart-inertia, or UrdfOptions::spart_mass_properties)";
-      throw UrdfError{message};
-    }
-    if (!strict)
-      for (int i = 0; i < out.value.model.num_bodies(); ++i)
-        if (const Error e = validate_mass_properties(out.value.model.body(i), i))
-          out.warnings.push_back(format_error(e, out.value) + " (accepted as SPART does)");
+    MassPropertyReport checked = check_model(out.value, limits.strict_mass_properties);
+    if (!checked.error.empty()) throw UrdfError{checked.error};
+    for (std::string& w : checked.warnings) out.warnings.push_back(std::move(w));
   } catch (const UrdfError& e) {
     out.error = e.message;
   } catch (const std::exception& e) {

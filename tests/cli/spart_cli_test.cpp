@@ -2,6 +2,7 @@
 // and inputs against the file's outputs (SPART's own values), `spart info`, and the exit status
 // and message of bad input and bad usage.
 #include "../support/reference.hpp"
+#include "spart/version.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -162,24 +163,53 @@ TEST(SpartCli, ExitStatusOfBadInputAndBadUsage) {
   EXPECT_EQ(spart("info --help").status, 0);
 }
 
+/// `spart --version` prints spart/version.hpp's version (also the CMake package's) and exits 0.
+TEST(SpartCli, VersionPrintsTheLibraryVersion) {
+  const ProgramRun r = spart("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("spart ") + spart::version + "\n");
+  EXPECT_EQ(std::string(spart::version), std::to_string(SPART_VERSION_MAJOR) + "." +
+                                             std::to_string(SPART_VERSION_MINOR) + "." +
+                                             std::to_string(SPART_VERSION_PATCH));
+  EXPECT_EQ(std::string(spart::version), SPART_PACKAGE_VERSION);
+}
+
 /// The URDF route from the command line: SPART's URDF models give SPART's numbers.
 TEST(SpartEval, UrdfModelsMatchSpart) {
   for (const std::string name : {"SC_3DoF", "kuka_iiwa", "ManiSat_2Arm_2_2"}) {
     const ReferenceFile f = load_reference(name);
     const auto& st = f.json["states"][0];
     const std::string state = write_temp(name + "_urdf.json", st["inputs"].dump());
-    const ProgramRun r = spart("eval --spart-inertia --quiet '" + urdf_file(name) + "' --state '" + state + "' --what H0,Hm,N,umdot_FD");
+    const ProgramRun r = spart("eval --quiet '" + urdf_file(name) + "' --state '" + state + "' --what H0,Hm,N,umdot_FD");
     ASSERT_EQ(r.status, 0) << name << ": " << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
     const nlohmann::json out = nlohmann::json::parse(r.out);
     for (const char* key : {"H0", "Hm", "N", "umdot_FD"})
       SPART_EXPECT_NEAR_REL(matrix(out[key]), matrix(st["outputs"][key]), 1e-9, name + " " + key);
   }
-  // Without --spart-inertia SPART's planar model is refused, naming the body and the way out.
-  const ProgramRun strict = spart("info '" + urdf_file("ManiSat_2Arm_2_2") + "'");
+  // --strict-inertia refuses SPART's planar model, naming the body; --spart-inertia (the
+  // default, kept so that old command lines work) and no flag load it with the same warning.
+  const ProgramRun strict = spart("info --strict-inertia '" + urdf_file("ManiSat_2Arm_2_2") + "'");
   EXPECT_EQ(strict.status, 1);
   EXPECT_NE(strict.err.find("base link 'Base-Spacecraft' (body 0): inertia"), std::string::npos) << strict.err;
-  EXPECT_NE(strict.err.find("--spart-inertia"), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find("refused by the strict mass-property check"), std::string::npos) << strict.err;
+  const ProgramRun plain = spart("info '" + urdf_file("ManiSat_2Arm_2_2") + "'");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.err.find("spart: warning: " + urdf_file("ManiSat_2Arm_2_2") +
+                           ": base link 'Base-Spacecraft' (body 0): inertia: inertia matrix is not positive definite"),
+            std::string::npos) << plain.err;
+  const ProgramRun alias = spart("info --spart-inertia '" + urdf_file("ManiSat_2Arm_2_2") + "'");
+  EXPECT_EQ(alias.status, 0);
+  EXPECT_EQ(alias.out, plain.out);
+  EXPECT_EQ(alias.err, plain.err);
+  // The same words for the SPART robot struct of the same model.
+  const ProgramRun json = spart("info '" + reference_file("ManiSat_2Arm_2_2") + "'");
+  ASSERT_EQ(json.status, 0) << json.err;
+  EXPECT_NE(json.err.find("base link 'Base-Spacecraft' (body 0): inertia: inertia matrix is not positive definite (a "
+                          "principal moment is zero): loaded as given (the strict mass-property check refuses it)"),
+            std::string::npos) << json.err;
+  EXPECT_EQ(spart("info --strict-inertia '" + reference_file("ManiSat_2Arm_2_2") + "'").status, 1);
+  EXPECT_TRUE(spart("info --quiet '" + reference_file("ManiSat_2Arm_2_2") + "'").err.empty());
 }
 
 TEST(SpartCli, InfoOfAUrdf) {
@@ -189,7 +219,7 @@ TEST(SpartCli, InfoOfAUrdf) {
   EXPECT_NE(r.out.find("coordinates (qm order): 1:Joint_1 2:Joint_2 3:Joint_3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" -inf inf inf inf"), std::string::npos) << r.out;  // SPART's joints have no <limit>
   EXPECT_NE(r.err.find("warning: "), std::string::npos);  // ... and say so
-  const ProgramRun kuka = spart("info --json --spart-inertia '" + urdf_file("kuka_iiwa") + "'");
+  const ProgramRun kuka = spart("info --json '" + urdf_file("kuka_iiwa") + "'");
   ASSERT_EQ(kuka.status, 0) << kuka.err;
   const nlohmann::json d = nlohmann::json::parse(kuka.out);
   EXPECT_DOUBLE_EQ(d["bodies"][1]["joint"]["limits"]["upper"].get<double>(), 2.96705972839);  // the URDF text
@@ -217,7 +247,7 @@ TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
   EXPECT_EQ(spart("codegen --help").status, 0);
   EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' --name a__b -o -").status, 2);  // reserved
   EXPECT_NE(header.find("#ifdef chaser\n#error"), std::string::npos);  // a macro of that name is refused
-  const ProgramRun none = spart("codegen --spart-inertia --quiet '" + urdf_file("Simple_Spacecraft") + "' --name s -o -");
+  const ProgramRun none = spart("codegen --quiet '" + urdf_file("Simple_Spacecraft") + "' --name s -o -");
   EXPECT_EQ(none.status, 1);
   EXPECT_NE(none.err.find("the model has no moving joint"), std::string::npos) << none.err;
   // A full disk on standard output is an error, not a silent success.
@@ -227,9 +257,14 @@ TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
 }
 
 /// Names are bytes from the file: a Latin-1 name (not UTF-8) is replaced in JSON, not a crash.
+/// Without its encoding declaration the file is not XML (XML is UTF-8 unless it says otherwise).
 TEST(SpartCli, InfoJsonOfANameThatIsNotUtf8) {
+  const std::string undeclared = write_temp("undeclared.urdf", "<robot name=\"caf\xe9\"/>");
+  const ProgramRun refused = spart("info --json '" + undeclared + "'");
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_NE(refused.err.find("not well-formed (invalid token) at '\\xE9\"/>'"), std::string::npos) << refused.err;
   const std::string model = write_temp(
-      "latin1.urdf", "<robot name=\"r\"><link name=\"caf\xe9\"><inertial><mass value=\"5\"/><inertia ixx=\"1\" ixy=\"0\" "
+      "latin1.urdf", "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><robot name=\"r\"><link name=\"caf\xe9\"><inertial><mass value=\"5\"/><inertia ixx=\"1\" ixy=\"0\" "
                      "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link></robot>");
   const ProgramRun r = spart("info --json '" + model + "'");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -242,7 +277,7 @@ TEST(SpartCli, InfoJsonOfANameThatIsNotUtf8) {
 /// algorithm for the compiled chain and for a URDF on the runtime-sized path, sane statistics.
 TEST(SpartBench, JsonSmokeRun) {
   // (the filter and --no-pinocchio keep the count independent of the compiled set)
-  const ProgramRun r = spart("bench --no-pinocchio --spart-inertia --filter '^chain1/[^/]+/double/|^kuka_iiwa/.*/dynamic/' "
+  const ProgramRun r = spart("bench --no-pinocchio --filter '^chain1/[^/]+/double/|^kuka_iiwa/.*/dynamic/' "
                              "--model '" + urdf_file("kuka_iiwa") + "' --min-time 0.002 --rounds 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json d = nlohmann::json::parse(r.out);
@@ -284,7 +319,7 @@ TEST(SpartBench, CsvAndErrors) {
   EXPECT_EQ(spart("bench --json --csv").status, 2);
   EXPECT_EQ(spart("bench --rounds 0").status, 2);
   // a model file with a compiled model's name: refused, not pooled with it
-  const ProgramRun twice = spart("bench --spart-inertia --model '" + urdf_file("kuka_iiwa") + "' --model '" +
+  const ProgramRun twice = spart("bench --model '" + urdf_file("kuka_iiwa") + "' --model '" +
                                  urdf_file("kuka_iiwa") + "' --no-sweep --rounds 1");
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("two cases named kuka_iiwa/"), std::string::npos) << twice.err;

@@ -2,7 +2,7 @@
 // give either a model or a message, never a crash, a hang or runaway memory; and what loads
 // must be a model the algorithms can use:
 //   - exactly one of value/error: a failed load has a message, a loaded one none;
-//   - strict loading implies loading with SPART's looser mass-property check;
+//   - strict loading implies loading with the default (looser) mass-property check;
 //   - a loaded model passes validate() and gives finite kinematics and a finite,
 //     symmetric generalized inertia at q = 0;
 //   - it gives a header (when it has a moving joint: the fixed-size algorithms need one).
@@ -51,9 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string xml(reinterpret_cast<const char*>(data), size);
   spart::io::UrdfOptions options;
   options.max_bytes = std::size_t(1) << 20;
-  const auto strict = spart::io::model_from_urdf_string(xml, options);
-  options.spart_mass_properties = true;
   const auto loose = spart::io::model_from_urdf_string(xml, options);
+  options.strict_mass_properties = true;
+  const auto strict = spart::io::model_from_urdf_string(xml, options);
   for (const auto* l : {&strict, &loose})
     if (l->ok() != l->error.empty() || (!l->ok() && l->value.model.num_bodies() != 0)) fail("result inconsistent", l->error);
   if (strict.ok() && !loose.ok()) fail("strict loads but loose does not", loose.error);

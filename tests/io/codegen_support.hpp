@@ -12,9 +12,7 @@
 namespace spart::test::codegen {
 
 inline io::NamedModel runtime_model(const std::string& stem) {
-  io::UrdfOptions o;
-  o.spart_mass_properties = true;  // the generator ran with --spart-inertia too
-  auto loaded = io::model_from_urdf_file(std::string(SPART_TEST_DATA_DIR) + "/models/" + stem + ".urdf", o);
+  auto loaded = io::model_from_urdf_file(std::string(SPART_TEST_DATA_DIR) + "/models/" + stem + ".urdf");
   EXPECT_TRUE(loaded.ok()) << loaded.error;
   return loaded.value;
 }

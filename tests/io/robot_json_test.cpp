@@ -23,11 +23,39 @@ TEST(RobotJson, ReferenceRobotsLoadWithNames) {
 }
 
 TEST(RobotJson, SpartPlanarInertiasLoadWithWarnings) {
-  const auto loaded = robot_from_json_text(test::load_reference("ManiSat_2Arm_2_2").json.dump());
+  const std::string text = test::load_reference("ManiSat_2Arm_2_2").json.dump();
+  const auto loaded = robot_from_json_text(text);
   ASSERT_TRUE(loaded.ok()) << loaded.error;
   ASSERT_FALSE(loaded.warnings.empty());
-  EXPECT_NE(loaded.warnings[0].find("Base-Spacecraft"), std::string::npos) << loaded.warnings[0];
+  // The words of the URDF loader (the same check_model).
+  EXPECT_NE(loaded.warnings[0].find("base link 'Base-Spacecraft' (body 0): inertia: inertia matrix is not positive "
+                                    "definite (a principal moment is zero): loaded as given (the strict mass-property "
+                                    "check refuses it)"),
+            std::string::npos) << loaded.warnings[0];
   EXPECT_TRUE(robot_from_json_text(sc3dof().dump()).warnings.empty());
+  const auto strict = robot_from_json_text(text, RobotJsonOptions{true});
+  EXPECT_NE(strict.error.find("base link 'Base-Spacecraft' (body 0): inertia: inertia matrix is not positive definite"),
+            std::string::npos) << strict.error;
+  EXPECT_NE(strict.error.find("refused by the strict mass-property check"), std::string::npos) << strict.error;
+  EXPECT_TRUE(robot_from_json_text(sc3dof().dump(), RobotJsonOptions{true}).ok());
+}
+
+/// What only JSON can say (a URDF has six inertia numbers): a non-symmetric inertia.
+TEST(RobotJson, NonSymmetricInertiaIsAnError) {
+  auto j = sc3dof();
+  j["robot"]["links"][1]["inertia"] = {{1, 0.5, 0}, {0, 1, 0}, {0, 0, 1}};
+  EXPECT_EQ(error_of(j), "link 'Link_1' (body 2): inertia: inertia matrix is not symmetric");
+}
+
+/// A joint whose carried mass lies on its axis: refused naming the joint, as for URDF.
+TEST(RobotJson, JointThatMovesNoInertia) {
+  auto j = sc3dof();
+  // Joint 4 (body 4) turns about its x axis and carries Link_3 (10 kg) and the massless Link_EE:
+  // make Link_3 a point mass at the joint's origin.
+  j["robot"]["links"][3]["inertia"] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  j["robot"]["links"][3]["T"][2][3] = 0;
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("(of body 4): joint: it moves no inertia"), std::string::npos) << e;
 }
 
 TEST(RobotJson, MalformedJson) { EXPECT_NE(robot_from_json_text("{\"robot\": [").error.find("malformed JSON"), std::string::npos); }

@@ -22,11 +22,7 @@ namespace {
 
 std::string model_path(const std::string& name) { return std::string(SPART_TEST_DATA_DIR) + "/models/" + name + ".urdf"; }
 
-io::Loaded<io::NamedModel> load_spart_model(const std::string& name) {
-  io::UrdfOptions o;
-  o.spart_mass_properties = true;
-  return io::model_from_urdf_file(model_path(name), o);
-}
+io::Loaded<io::NamedModel> load_spart_model(const std::string& name) { return io::model_from_urdf_file(model_path(name)); }
 
 // --- SPART's models against SPART's own structs and numbers --------------------------------
 
@@ -123,17 +119,28 @@ TEST(Urdf, FixedSizeModelOrAMessageWithBothCounts) {
   EXPECT_NE(io::load_model_file("robot.sdf").error.find("unknown model format"), std::string::npos);
 }
 
-TEST(Urdf, SpartModelsBreakStrictMassPropertiesAndSaySo) {
-  const auto strict = io::model_from_urdf_file(model_path("ManiSat_2Arm_2_2"));
+TEST(Urdf, SpartModelsLoadByDefaultAndBreakTheStrictCheck) {
+  io::UrdfOptions strict_options;
+  strict_options.strict_mass_properties = true;
+  const auto strict = io::model_from_urdf_file(model_path("ManiSat_2Arm_2_2"), strict_options);
   EXPECT_NE(strict.error.find("base link 'Base-Spacecraft' (body 0): inertia: inertia matrix is not positive definite"),
             std::string::npos) << strict.error;
-  EXPECT_NE(strict.error.find("--spart-inertia"), std::string::npos) << strict.error;
+  EXPECT_NE(strict.error.find("refused by the strict mass-property check"), std::string::npos) << strict.error;
   const auto loose = load_spart_model("ManiSat_2Arm_2_2");
   ASSERT_TRUE(loose.ok());
-  bool warned = false;
-  for (const auto& w : loose.warnings) warned |= w.find("link 'LA'") != std::string::npos;
-  EXPECT_TRUE(warned);
-  EXPECT_TRUE(io::model_from_urdf_file(model_path("SC_3DoF")).ok());  // physical already
+  int warned = 0;
+  for (const auto& w : loose.warnings) warned += w.find("link 'LA' (body 1): inertia") != std::string::npos;
+  EXPECT_EQ(warned, 1);
+  // SPART's kuka_iiwa: a massless base link with inertia, kept as SPART keeps it.
+  const auto kuka = load_spart_model("kuka_iiwa");
+  ASSERT_TRUE(kuka.ok()) << kuka.error;
+  ASSERT_FALSE(kuka.warnings.empty());
+  EXPECT_NE(kuka.warnings[0].find("base link 'lbr_iiwa_link_0' (body 0): inertia: body has rotational inertia but zero "
+                                  "mass: kept, as SPART keeps it (the strict mass-property check refuses it)"),
+            std::string::npos) << kuka.warnings[0];
+  EXPECT_GT(kuka.value.model.body(0).inertia.norm(), 0.0);
+  EXPECT_FALSE(io::model_from_urdf_file(model_path("kuka_iiwa"), strict_options).ok());
+  EXPECT_TRUE(io::model_from_urdf_file(model_path("SC_3DoF"), strict_options).ok());  // physical already
 }
 
 TEST(Urdf, MissingLimitsLoadUnlimitedWithAWarning) {
@@ -303,29 +310,50 @@ TEST(Urdf, ConsoleBridgeHandlersAreRestored) {
 // --- bad input ---------------------------------------------------------------------------------
 
 TEST(UrdfErrors, MalformedXml) {
-  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></robot>", "malformed XML: unterminated element");
-  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></joint></robot>", "malformed XML at line 1");  // TinyXML's
-  EXPECT_ERROR_HAS("", "malformed XML");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></robot>", "malformed XML at line 1, column 34: mismatched tag");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"></joint></robot>", "mismatched tag");
+  EXPECT_ERROR_HAS("", "malformed XML at line 1, column 1: no element found");
   EXPECT_ERROR_HAS("<notarobot/>", "no <robot> element");
   EXPECT_ERROR_HAS(std::string("<robot>\0</robot>", 16), "NUL byte");
 }
 
-/// Constructs the structure check refuses before TinyXML reads them (TinyXML would read past
-/// them, or end them elsewhere than the check does and let deep nesting through).
+/// What TinyXML (urdfdom's parser) would read, changing what the file says: expat refuses
+/// it, with the line, the column and where.
+TEST(UrdfErrors, TextThatIsNotXmlIsRefused) {
+  const std::string body = link("base") + link("a") + joint("j", "revolute", "base", "a", R"(<axis xyz="0 0 1"/>)");
+  // An unquoted attribute value (TinyXML reads it as mass 5).
+  EXPECT_ERROR_HAS(robot(link("base") + "<link name=\"a\"><inertial><mass value=5/></inertial></link>" +
+                         joint("j", "revolute", "base", "a")),
+                   "malformed XML at line 4, column 38: not well-formed (invalid token) at '5/></inertial></link><jo'");
+  // An undefined entity (TinyXML passes it through: a link named "Link_1foo;").
+  EXPECT_ERROR_HAS(robot("<link name=\"Link_1&foo;\"/>" + body), "line 3, column 1: undefined entity at '<link name=\"Link_1&foo;\"'");
+  EXPECT_ERROR_HAS(robot(link("base") + "<link name=\"a\" name=\"b\"/>" + body), "duplicate attribute");
+  EXPECT_ERROR_HAS(robot(link("base") + "<link name=\"a\">&#0;</link>"), "reference to invalid character number");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"\xC3\x28\"/></robot>", "not well-formed (invalid token) at '\\xC3(\"/></robot>'");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/></Robot>", "mismatched tag");
+  // Predefined entities and character references are XML: they load, decoded.
+  const auto ok = parse(robot(link("base") + link("a&amp;b&#x41;") + joint("j", "revolute", "base", "a&amp;b&#x41;", R"(<axis xyz="0 0 1"/>)")));
+  ASSERT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.value.body_names[1], "a&bA");
+}
+
+/// Constructs a URDF does not use, and what expat refuses before TinyXML reads it (TinyXML
+/// would read past them, or end them elsewhere and let deep nesting through).
 TEST(UrdfErrors, ConstructsAUrdfDoesNotUse) {
   std::string deep;
   for (int k = 0; k < 200000; ++k) deep += "<a>";
-  EXPECT_ERROR_HAS("<?x>" + deep, "processing instruction (line 1)");
-  EXPECT_ERROR_HAS("<?xml version=\"1.0\">" + deep, "nested deeper than 64 levels");  // TinyXML ends it at '>'
-  EXPECT_ERROR_HAS("<robot name=\"r\"><1 x=\">" + deep + "\"/></robot>", "'<' not followed by an element name (line 1)");
-  EXPECT_ERROR_HAS("<!DOCTYPE robot [<!ENTITY a \"b\">]>" + robot(two_links()), "<!DOCTYPE or another declaration");
-  EXPECT_ERROR_HAS(robot(two_links()) + " garbage " + robot(two_links()), "text outside the root element (line 7)");
-  EXPECT_ERROR_HAS(robot(two_links()) + "<robot name=\"s\"/>", "a second root element");
-  EXPECT_ERROR_HAS("text " + robot(two_links()), "text outside the root element (line 1)");
-  EXPECT_ERROR_HAS(robot(two_links()) + "<?xml version=\"1.0\"?>", "processing instruction");
-  EXPECT_ERROR_HAS("<robot name=\"r\"><!-- never closed", "unterminated comment");
-  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"", "unterminated tag");
-  EXPECT_ERROR_HAS("</robot>", "closing tag without an open element");
+  EXPECT_ERROR_HAS("<?x y?>" + robot(two_links()), "processing instruction <?x ...?>: a URDF has only the <?xml ...?> declaration, first (line 1)");
+  EXPECT_ERROR_HAS("<?x>" + deep, "malformed XML at line 1");
+  EXPECT_ERROR_HAS("<?xml version=\"1.0\">" + deep, "unclosed token");  // TinyXML ends it at '>'
+  EXPECT_ERROR_HAS("<robot name=\"r\"><1 x=\">" + deep + "\"/></robot>", "line 1, column 18: not well-formed (invalid token) at '1 x=");
+  EXPECT_ERROR_HAS("<!DOCTYPE robot [<!ENTITY a \"b\">]>" + robot(two_links()), "<!DOCTYPE ...> (entity declarations) is not supported");
+  EXPECT_ERROR_HAS(robot(two_links()) + " garbage " + robot(two_links()), "line 7, column 2: junk after document element at 'garbage");
+  EXPECT_ERROR_HAS(robot(two_links()) + "<robot name=\"s\"/>", "junk after document element");
+  EXPECT_ERROR_HAS("text " + robot(two_links()), "line 1, column 1: syntax error");
+  EXPECT_ERROR_HAS(robot(two_links()) + "<?xml version=\"1.0\"?>", "malformed XML at line 7");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><!-- never closed", "unclosed token");
+  EXPECT_ERROR_HAS("<robot name=\"r\"><link name=\"a\"", "unclosed token");
+  EXPECT_ERROR_HAS("</robot>", "not well-formed (invalid token)");
   // What URDFs do contain stays readable: a declaration, comments, CDATA, '>' in attributes.
   const auto ok = parse("\xEF\xBB\xBF<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- a > b -->\n<robot name=\"r\">" +
                         std::string("<![CDATA[ <a><b> ]]>") + link("base") + link("a") +
@@ -399,14 +427,100 @@ TEST(UrdfErrors, Physics) {
                   .ok());
   EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="-1"/>)") +
                          joint("j", "revolute", "base", "a")),
-                   "link 'a' (body 1): inertia: inertia matrix is not positive definite");
-  EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/>)") +
+                   "link 'a' (body 1): inertia: inertia matrix has a negative principal moment");
+  EXPECT_ERROR_HAS(robot(link("base") + link("a", "0", R"(<inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/>)") +
                          joint("j", "revolute", "base", "a")),
-                   "link 'a' (body 1): inertia: principal moments of inertia violate the triangle inequality");
+                   "link 'a' (body 1): inertia: inertia matrix has a negative principal moment");  // massless too
   EXPECT_ERROR_HAS(robot(link("base") + link("a") + joint("j", "revolute", "base", "a", R"(<axis xyz="0 0 0"/><limit effort="1" velocity="1"/>)")),
                    "joint 'j': axis: a moving joint needs a non-zero axis");
   EXPECT_ERROR_HAS(robot(link("base") + link("a") + joint("j", "revolute", "base", "a", R"(<limit lower="1" upper="-1" effort="1" velocity="1"/>)")),
                    "joint 'j' (of body 1): joint limits: joint limits are inconsistent");
+}
+
+/// What real robot files contain loads by default, one warning per link naming it; the strict
+/// check refuses each (docs/urdf.md, "Mass properties").
+TEST(Urdf, MassPropertiesOfRealRobotFiles) {
+  struct Case {
+    const char* what;
+    std::string inertial;  // link 'a'
+    const char* warning;
+  };
+  const std::string off_axis = R"(<origin xyz="0.2 0 0"/>)";
+  const std::vector<Case> cases = {
+      {"point mass", R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>)",
+       "link 'a' (body 1): inertia: a point mass (mass without rotational inertia): loaded as given"},
+      {"planar", R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0.1"/>)",
+       "link 'a' (body 1): inertia: inertia matrix is not positive definite (a principal moment is zero): loaded as given"},
+      {"CAD export", R"(<inertia ixx="0.0833" ixy="0" ixz="0" iyy="0.0833" iyz="0" izz="0.1667"/>)",
+       "link 'a' (body 1): inertia: principal moments of inertia violate the triangle inequality: loaded as given"},
+  };
+  io::UrdfOptions strict;
+  strict.strict_mass_properties = true;
+  for (const Case& c : cases) {
+    const std::string xml = robot(link("base") + link("a", "0.5", c.inertial, off_axis) + link("b") +
+                                  joint("j", "revolute", "base", "a") + joint("k", "revolute", "a", "b"));
+    const auto loaded = parse(xml);
+    ASSERT_TRUE(loaded.ok()) << c.what << ": " << loaded.error;
+    ASSERT_EQ(loaded.warnings.size(), 1u) << c.what;
+    EXPECT_NE(loaded.warnings[0].find(c.warning), std::string::npos) << c.what << ": " << loaded.warnings[0];
+    EXPECT_NE(loaded.warnings[0].find("(the strict mass-property check refuses it)"), std::string::npos);
+    EXPECT_EQ(loaded.value.model.body(1).mass, 0.5);
+    const auto refused = parse(xml, strict);
+    EXPECT_NE(refused.error.find(std::string(c.warning).substr(0, std::string(c.warning).find(": loaded"))),
+              std::string::npos) << c.what << ": " << refused.error;
+    EXPECT_NE(refused.error.find("refused by the strict mass-property check"), std::string::npos) << refused.error;
+  }
+  // Inertia on a massless link is kept (as SPART keeps it), with a warning.
+  const auto massless = parse(robot(link("base") + link("a", "0", kInertia) + link("b") + joint("j", "revolute", "base", "a") +
+                                    joint("k", "revolute", "a", "b")));
+  ASSERT_TRUE(massless.ok()) << massless.error;
+  ASSERT_EQ(massless.warnings.size(), 1u);
+  EXPECT_NE(massless.warnings[0].find("link 'a' (body 1): inertia: body has rotational inertia but zero mass: kept"),
+            std::string::npos) << massless.warnings[0];
+  EXPECT_EQ(massless.value.model.body(1).inertia, Eigen::Matrix3d::Identity());
+  // Below the round-off bound (sqrt(epsilon) of the trace) a negative moment is no moment at
+  // all: a positive semi-definite inertia; beyond it, an error either way.
+  EXPECT_TRUE(parse(robot(link("base") + link("a", "1", R"(<inertia ixx="-1e-10" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>)") +
+                          joint("j", "revolute", "base", "a"))).ok());
+  EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="-1e-6" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>)") +
+                         joint("j", "revolute", "base", "a")),
+                   "negative principal moment");
+}
+
+/// A moving joint whose carried mass all lies on its axis moves no inertia: its column of H is
+/// zero, H singular. Refused at load time, naming the joint; a joint that moves inertia only
+/// away from q = 0 loads.
+TEST(UrdfErrors, JointThatMovesNoInertia) {
+  const std::string point = R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>)";
+  // A point mass on the axis of 'j' (z through the joint origin): H_jj = 0 at every q.
+  EXPECT_ERROR_HAS(robot(link("base") + link("sensor", "0.1", point, R"(<origin xyz="0 0 0.3"/>)") +
+                         joint("j", "revolute", "base", "sensor")),
+                   "joint 'j' (of body 1): joint: it moves no inertia (all the mass it carries lies on its axis)");
+  // Behind a massless frame and a fixed joint: the same.
+  EXPECT_ERROR_HAS(robot(link("base") + frame("f") + link("sensor", "0.1", point) + joint("j", "revolute", "base", "f") +
+                         joint("mount", "fixed", "f", "sensor", "")),
+                   "joint 'j' (of body 1): joint: it moves no inertia");
+  // Strict or not.
+  io::UrdfOptions strict;
+  strict.strict_mass_properties = true;
+  EXPECT_NE(parse(robot(link("base") + link("sensor", "0.1", point) + joint("j", "revolute", "base", "sensor")), strict)
+                .error.find("point mass"),
+            std::string::npos);
+  // Off the axis it moves inertia (a warning for the point mass only).
+  const auto off = parse(robot(link("base") + link("sensor", "0.1", point, R"(<origin xyz="0.05 0 0"/>)") +
+                               joint("j", "revolute", "base", "sensor")));
+  EXPECT_TRUE(off.ok()) << off.error;
+  // On the axis of 'j' at q = 0 only: 'k' (about x, 0.5 above 'j''s origin) swings the mass off
+  // the z axis at any other angle, so H is singular at q = 0 alone: a configuration, not a
+  // model, and it loads.
+  const auto swing = parse(robot(link("base") + frame("f") + link("tip", "0.1", point, R"(<origin xyz="0 0 0.3"/>)") +
+                                 joint("j", "revolute", "base", "f") +
+                                 joint("k", "revolute", "f", "tip", R"(<axis xyz="1 0 0"/>)")));
+  EXPECT_TRUE(swing.ok()) << swing.error;
+  // A prismatic joint moves mass wherever it lies.
+  EXPECT_TRUE(parse(robot(link("base") + link("slider", "0.1", point) +
+                          joint("p", "prismatic", "base", "slider")))
+                  .ok());
 }
 
 TEST(UrdfErrors, BadNumbers) {
@@ -446,9 +560,7 @@ TEST(UrdfErrors, HugeNumbers) {
   far.replace(far.find("0 0 0.5"), 7, "0 0 1e200");
   EXPECT_ERROR_HAS(robot(far), "joint 'j' (of body 1): joint frame transform: parameter out of range");
   // Found by the fuzzer: an off-diagonal 1e308 (now refused here) made the eigenvalues NaN,
-  // which the SPART-mode check let through (ValidateMassProperties.NanEigenvaluesAreRefused).
-  io::UrdfOptions loose;
-  loose.spart_mass_properties = true;
+  // which the relaxed check let through (Validate.RelaxedInertiaRefusesNanMoments).
   EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.09" iyz="1e308" izz="0.02"/>)") +
                          joint("j", "revolute", "base", "a")),
                    "link 'a' (body 1): inertia: parameter out of range");
@@ -483,7 +595,7 @@ TEST(UrdfErrors, SizeLimit) {
   std::filesystem::remove(file);
   // A regular file whose size is not known in advance (/proc reports 0) is read, bounded.
   const auto proc = io::model_from_urdf_file("/proc/self/status");
-  EXPECT_NE(proc.error.find("/proc/self/status: malformed XML: text outside the root element"), std::string::npos) << proc.error;
+  EXPECT_NE(proc.error.find("/proc/self/status: malformed XML at line 1, column 1: syntax error"), std::string::npos) << proc.error;
 }
 
 TEST(UrdfErrors, OnlyRegularFilesAreRead) {

@@ -37,8 +37,10 @@ TEST(Validate, MassAndInertia) {
   expect_error([&](M& m) { m.edit_body(2).mass = nan; }, ErrorCode::non_finite, 2, Field::mass);
   expect_error([](M& m) { m.edit_body(3).inertia(0, 1) = 0.1; }, ErrorCode::inertia_not_symmetric, 3, Field::inertia);
   expect_error([](M& m) { m.edit_body(3).inertia = Eigen::Vector3d(1, 1, -1).asDiagonal(); },
+               ErrorCode::inertia_indefinite, 3, Field::inertia);
+  expect_error([](M& m) { m.edit_body(3).inertia = Eigen::Vector3d(0, 1, 1).asDiagonal(); },
                ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
-  expect_error([](M& m) { m.edit_body(3).inertia.setZero(); }, ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
+  expect_error([](M& m) { m.edit_body(3).inertia.setZero(); }, ErrorCode::inertia_point_mass, 3, Field::inertia);
   expect_error([](M& m) { m.edit_body(1).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal(); },
                ErrorCode::inertia_triangle_inequality, 1, Field::inertia);
   expect_error([](M& m) { m.edit_body(0).mass = 0; }, ErrorCode::inertia_without_mass, 0, Field::inertia);
@@ -52,13 +54,25 @@ TEST(Validate, ThinPlateOnTheTriangleBoundIsAccepted) {
   EXPECT_TRUE(validate(m).ok());
 }
 
-TEST(Validate, RelaxedInertiaAcceptsPlanarModelsButNotNegativeMoments) {
+TEST(Validate, RelaxedInertiaAcceptsRealFilesButNotNegativeMoments) {
   M m = arm();
   m.edit_body(2).inertia = Eigen::Vector3d(0, 0, 0.12).asDiagonal();  // SPART's planar ManiSat keeps I_zz only
   EXPECT_EQ(validate(m).code, ErrorCode::inertia_not_positive_definite);
   EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
+  m.edit_body(2).inertia.setZero();  // a point mass (a sensor, a flange)
+  EXPECT_EQ(validate(m).code, ErrorCode::inertia_point_mass);
+  EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
+  m.edit_body(2).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal();
+  EXPECT_EQ(validate(m).code, ErrorCode::inertia_triangle_inequality);
+  EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
+  // Round-off below the tolerance (sqrt(epsilon) of the trace) is not a negative moment.
+  m.edit_body(2).inertia = Eigen::Vector3d(-1e-9, 0.5, 0.5).asDiagonal();
+  EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
+  m.edit_body(2).inertia(0, 0) = -1e-7;
+  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
   m.edit_body(2).inertia(0, 0) = -0.01;
-  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
+  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
+  EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
 }
 
 /// Found by fuzzing the URDF loader: entries near the largest double overflowed the
@@ -68,8 +82,8 @@ TEST(Validate, RelaxedInertiaRefusesNanMoments) {
   m.edit_body(2).inertia << 0.1, 0, 0, 0, 0.09, 1e308, 0, 1e308, 0.02;
   const Eigen::Matrix3d& I = m.body(2).inertia;
   EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // how the check once met NaN moments
-  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_not_positive_definite);
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_not_positive_definite);
+  EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
+  EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
 }
 
 TEST(Validate, Axes) {

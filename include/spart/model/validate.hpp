@@ -14,9 +14,10 @@ namespace spart {
 /// What validate() demands beyond what the algorithms need.
 struct ValidationOptions {
   /// Physically consistent mass properties: a massive body's inertia positive definite and
-  /// satisfying the triangle inequality, a massless body without inertia. When false (SPART
-  /// compatibility: its planar models keep only I_zz), an inertia need only be positive
-  /// semi-definite. Either way every moving joint must move mass.
+  /// satisfying the triangle inequality, a massless body without inertia. When false (what
+  /// real robot files and SPART's models contain: point masses, planar bodies that keep only
+  /// I_zz, inertia on a massless link), an inertia need only be positive semi-definite.
+  /// Either way every moving joint must move mass.
   bool physical_inertia = true;
 };
 
@@ -40,8 +41,10 @@ ErrorCode check_rotation(const Matrix3<Scalar>& R) noexcept {
 
 }  // namespace detail
 
-/// Mass and inertia of one body (index for the report). With physical_inertia, massless
-/// bodies (frames, flanges) must have zero inertia and massive ones a physical inertia.
+/// Mass and inertia of one body (index for the report). Always: a finite, non-negative mass
+/// and a finite, symmetric inertia without a negative principal moment beyond round-off
+/// (sqrt(epsilon) of the trace). With physical_inertia also: no inertia on a massless body, no
+/// point mass, a positive-definite inertia that satisfies the triangle inequality.
 template <class Scalar>
 Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptions options = {}) noexcept {
   using detail::input_tolerance;
@@ -53,17 +56,18 @@ Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptio
   const Scalar tol = input_tolerance<Scalar>();
   if ((b.inertia - b.inertia.transpose()).cwiseAbs().maxCoeff() > tol * scale)
     return {ErrorCode::inertia_not_symmetric, index, Field::inertia};
-  if (b.mass == Scalar(0) && scale == Scalar(0)) return {};
-  if (b.mass == Scalar(0) && options.physical_inertia) return {ErrorCode::inertia_without_mass, index, Field::inertia};
+  if (scale == Scalar(0)) {
+    if (b.mass > Scalar(0) && options.physical_inertia) return {ErrorCode::inertia_point_mass, index, Field::inertia};
+    return {};
+  }
   Eigen::SelfAdjointEigenSolver<Matrix3<Scalar>> eig;
   const Matrix3<Scalar> sym = Scalar(0.5) * b.inertia + Scalar(0.5) * b.inertia.transpose();  // no overflow
   eig.computeDirect(sym, Eigen::EigenvaluesOnly);
   const Vector3<Scalar> l = eig.eigenvalues();  // ascending
   const Scalar trace = l.sum();
-  if (!options.physical_inertia) {
-    if (!(l(0) >= -tol * trace)) return {ErrorCode::inertia_not_positive_definite, index, Field::inertia};  // NaN too
-    return {};
-  }
+  if (!(l(0) >= -tol * trace)) return {ErrorCode::inertia_indefinite, index, Field::inertia};  // NaN too
+  if (!options.physical_inertia) return {};
+  if (b.mass == Scalar(0)) return {ErrorCode::inertia_without_mass, index, Field::inertia};
   if (!(l(0) > Scalar(16) * std::numeric_limits<Scalar>::epsilon() * trace))
     return {ErrorCode::inertia_not_positive_definite, index, Field::inertia};
   // Principal moments of a real body: each at most the sum of the other two (1e-6 slack

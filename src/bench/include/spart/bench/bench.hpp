@@ -54,7 +54,7 @@ struct Options {
   int rounds = 5;                   ///< interleaved rounds (each case once per round)
   long long iterations = 0;         ///< calls per case and round; 0: as many as min_time takes.
                                     ///< Fixed counts make runs comparable under callgrind.
-  bool spart_inertia = false;       ///< load URDFs with SPART's mass-property check
+  bool strict_inertia = false;      ///< load models with the strict mass-property check
   bool with_float = true;           ///< float beside double
   bool pinocchio = true;            ///< beside Pinocchio, when built with it
 };
@@ -65,7 +65,7 @@ void add_compiled_cases(std::vector<Case>& cases, bool with_float, std::vector<s
 /// The runtime-sized path: the 7-joint chain, and a URDF or JSON model file (false with a
 /// message in `errors` when it does not load).
 void add_dynamic_chain(std::vector<Case>& cases, bool with_float);
-bool add_file_cases(std::vector<Case>& cases, const std::string& path, bool spart_inertia, bool with_float,
+bool add_file_cases(std::vector<Case>& cases, const std::string& path, bool strict_inertia, bool with_float,
                     std::vector<std::string>& errors);
 
 template <class Scalar> const char* scalar_name();

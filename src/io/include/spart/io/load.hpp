@@ -9,7 +9,8 @@
 
 namespace spart::io {
 
-/// `.urdf` (URDF, docs/urdf.md) or `.json` (a SPART robot struct); the options apply to URDF.
+/// `.urdf` (URDF, docs/urdf.md) or `.json` (a SPART robot struct); of the options, the
+/// mass-property policy (strict_mass_properties) applies to both, the rest to URDF.
 Loaded<NamedModel> load_model_file(const std::string& path, const UrdfOptions& options = {});
 
 /// A loaded model as `Model<Scalar, N, NB>` (N moving joints, NB links with fixed ones), for

@@ -31,15 +31,31 @@ struct Loaded {
   bool ok() const { return error.empty(); }
 };
 
+/// How a SPART robot struct is read.
+struct RobotJsonOptions {
+  /// Refuse what the default loads with a warning: point masses, inertias that are only
+  /// positive semi-definite or violate the triangle inequality, inertia on a massless link
+  /// (docs/urdf.md, "Mass properties"; command line: --strict-inertia).
+  bool strict_mass_properties = false;
+};
+
 /// Parse a SPART robot struct from JSON text. Every problem (malformed JSON, missing or
 /// mistyped field, wrong shape, NaN, bad numbering, physics) gives a message naming the element.
-/// SPART's own models include planar bodies that keep only I_zz and massless bodies with
-/// inertia; to load them as SPART does, mass properties need only be positive semi-definite
-/// (ValidationOptions::physical_inertia = false), and what the strict check finds is
-/// returned in `warnings`.
-Loaded<NamedModel> robot_from_json_text(const std::string& text);
+/// Mass properties as for URDF (check_model): SPART's own models include planar bodies that
+/// keep only I_zz and massless bodies with inertia; they load, each such body in `warnings`.
+Loaded<NamedModel> robot_from_json_text(const std::string& text, const RobotJsonOptions& options = {});
 /// Same from a file.
-Loaded<NamedModel> robot_from_json_file(const std::string& path);
+Loaded<NamedModel> robot_from_json_file(const std::string& path, const RobotJsonOptions& options = {});
+
+/// The loaders' check of a built model (docs/urdf.md, "Mass properties"): check_magnitudes,
+/// validate() with the mass-property policy, and that every moving joint moves some inertia (a joint whose carried
+/// mass all lies on its axis makes H singular). `error` names the element; `warnings` lists,
+/// once per body, what the default accepts and the strict check would refuse.
+struct MassPropertyReport {
+  std::string error;
+  std::vector<std::string> warnings;
+};
+MassPropertyReport check_model(const NamedModel& named, bool strict_mass_properties);
 
 /// "link 'Link_EE' (body 5): inertia: ..." for a validation error, using the model's names.
 std::string format_error(const Error& error, const NamedModel& named);

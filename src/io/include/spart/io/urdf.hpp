@@ -20,12 +20,14 @@ struct UrdfOptions {
   int max_depth = 64;                              ///< element nesting (a URDF needs about 6)
   /// XML elements (a 100,000-link chain has about 900,000); bounds the parser's memory.
   long max_elements = 2000000;
-  /// Mass properties: by default a massive link needs a positive-definite inertia that
-  /// satisfies the triangle inequality and a massless link no inertia. SPART's own models
-  /// break this (planar bodies with only I_zz, inertia on massless links); with
-  /// `spart_mass_properties` they load as SPART loads them (positive semi-definite is
-  /// enough) and each such body gets a warning.
-  bool spart_mass_properties = false;
+  /// Mass properties (docs/urdf.md, "Mass properties"): by default a model loads with what
+  /// real robot files contain: point masses (sensor, flange and gripper links), inertias that
+  /// are only positive semi-definite (SPART's planar bodies with only I_zz) or violate the
+  /// triangle inequality slightly (CAD exports), inertia on a massless link (kept, as SPART
+  /// keeps it); each such link gets one warning. `strict_mass_properties` refuses them. Either
+  /// way a negative or non-finite mass, a non-finite, non-symmetric or indefinite inertia and a
+  /// moving joint that moves no inertia are errors.
+  bool strict_mass_properties = false;
 };
 
 /// Read a URDF document held in memory. Every problem gives a message naming the element
