@@ -1,11 +1,12 @@
 # Shared by scripts/test and scripts/demo: install what is missing, configure, build.
 # Debian packages the build needs (Debian 12 names).
-SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libbenchmark-dev)
+SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libexpat1-dev libbenchmark-dev)
 
 # scripts/bench: Python's venv and pip for PyPI `pin` (Pinocchio's headers).
 SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
 
-# The fuzzers (tests/fuzz): clang with libFuzzer and the sanitizer runtimes.
+# The sanitizer build (debug-asan) and the fuzzers (tests/fuzz): clang with libFuzzer and the
+# sanitizer runtimes.
 SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
 # Cortex-M images (examples/embedded): the bare-metal GNU toolchain with newlib, and QEMU.
@@ -36,9 +37,13 @@ spart_install() {
     { echo "spart: apt-get install ${missing[*]} failed" >&2; return 1; }
 }
 
-# Configure and build a preset (default: release).
+# Configure and build a preset (default: release); further arguments name the only targets
+# to build (default: all of the preset's).
 spart_build() {
   local preset=${1:-release}
+  shift || true
+  local targets=()
+  [ $# -gt 0 ] && targets=(--target "$@")
   cmake --preset "$preset" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
-  cmake --build --preset "$preset" -j "$(nproc)" || { echo "spart: build ($preset) failed" >&2; return 1; }
+  cmake --build --preset "$preset" -j "$(nproc)" "${targets[@]}" || { echo "spart: build ($preset) failed" >&2; return 1; }
 }
