@@ -132,6 +132,7 @@ if(NOT CMAKE_CROSSCOMPILING AND SPART_WITH_URDF)
       -DCXX=${CMAKE_CXX_COMPILER}
       "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(spart_package_consumer PROPERTIES COST 1000)  # it builds a project: start it first
 endif()
 
 # The main job (examples/nps_fss): its default maneuver keeps its stated bounds, and the
@@ -192,7 +193,9 @@ if(SPART_WITH_URDF)
   find_package(urdfdom CONFIG REQUIRED)
   add_executable(spart_urdf_test io/urdf_test.cpp)
   target_link_libraries(spart_urdf_test PRIVATE spart_test_support console_bridge::console_bridge GTest::gtest_main)
-  gtest_discover_tests(spart_urdf_test DISCOVERY_TIMEOUT 60)
+  # COST: CTest starts the costliest tests first, so that the longest (a 100,000-link chain,
+  # a minute under the sanitizers) runs beside the others instead of after them.
+  gtest_discover_tests(spart_urdf_test DISCOVERY_TIMEOUT 60 PROPERTIES COST 100)
 endif()
 
 if(TARGET spart_cli)
