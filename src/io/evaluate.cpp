@@ -110,6 +110,9 @@ Loaded<Inputs> inputs_from_json(const nlohmann::json& j, const ModelXd& model) {
   return result;
 }
 
+template Outputs evaluate_kinematics<ModelXd>(const ModelXd&, const Inputs&);
+template Outputs evaluate_dynamics<ModelXd>(const ModelXd&, const Inputs&);
+
 Outputs evaluate(const ModelXd& model, const Inputs& inputs) {
   Outputs out = evaluate_kinematics(model, inputs);
   Outputs dyn = evaluate_dynamics(model, inputs);

@@ -12,10 +12,12 @@ set(SPART_FUZZ_SECONDS 30 CACHE STRING "How long CTest runs each fuzzer")
 # with the sanitizers).
 find_package(urdfdom CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(EXPAT REQUIRED)
 set(io ${PROJECT_SOURCE_DIR}/src/io)
-add_executable(spart_fuzz_urdf urdf_fuzz.cpp ${io}/urdf.cpp ${io}/robot_json.cpp ${io}/codegen.cpp)
+add_executable(spart_fuzz_urdf urdf_fuzz.cpp ${io}/urdf.cpp ${io}/robot_json.cpp ${io}/mass_properties.cpp ${io}/codegen.cpp)
 target_include_directories(spart_fuzz_urdf PRIVATE ${io}/include)
-target_link_libraries(spart_fuzz_urdf PRIVATE spart::spart nlohmann_json::nlohmann_json urdfdom::urdfdom_model spart_warnings)
+target_link_libraries(spart_fuzz_urdf PRIVATE spart::spart nlohmann_json::nlohmann_json urdfdom::urdfdom_model EXPAT::EXPAT
+  spart_warnings)
 target_compile_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 target_link_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 

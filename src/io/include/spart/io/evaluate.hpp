@@ -147,6 +147,12 @@ Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   return o;
 }
 
+// Compiled once, in evaluate.cpp, for the runtime-sized model every host tool loads: a file
+// that calls them with a ModelXd links that copy instead of instantiating the whole library
+// again (each instantiation costs a translation unit many seconds of compile time).
+extern template Outputs evaluate_kinematics<ModelXd>(const ModelXd&, const Inputs&);
+extern template Outputs evaluate_dynamics<ModelXd>(const ModelXd&, const Inputs&);
+
 /// The inputs of a state from JSON in SPART's names: R0 (3 x 3, a list of rows), r0 (3), qm, um,
 /// umdot, taum (n_q), u0, u0dot, wF0, tau0 (6), wFm (6 x n_links: 6 rows, one column per link).
 /// Vectors may be flat lists or lists of one-element rows (a number for length 1); missing
