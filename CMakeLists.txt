@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 # One version: spart/version.hpp's macros, read here for the CMake package.
 foreach(part MAJOR MINOR PATCH)
-  file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/include/spart/version.hpp line REGEX "^#define SPART_VERSION_${part} [0-9]+$")
-  string(REGEX MATCH "[0-9]+$" spart_version_${part} "${line}")
+  file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/include/spart/version.hpp spart_version_line REGEX "^#define SPART_VERSION_${part} [0-9]+$")
+  string(REGEX MATCH "[0-9]+$" spart_version_${part} "${spart_version_line}")
   if(spart_version_${part} STREQUAL "")
     message(FATAL_ERROR "spart: no SPART_VERSION_${part} in include/spart/version.hpp")
   endif()

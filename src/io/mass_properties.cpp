@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace spart::io {
 namespace {
@@ -21,20 +22,19 @@ bool strict_only(ErrorCode c) {
 
 /// The joint-space inertia each moving joint moves, H_ii = p_i^T M~_i p_i (Eq. 44's diagonal:
 /// the composite inertia of the joint's subtree seen along its twist vector), at joint
-/// positions q; entry 0: the largest diagonal entry of H's base block. O(bodies).
-std::vector<double> moved_inertias(const ModelXd& model, const Eigen::VectorXd& q) {
-  KinematicsData<double, Dynamic> kin(model);
-  DynamicsData<double, Dynamic> dyn(model);
+/// positions q, into h (one entry per body); h[0]: the largest diagonal entry of H's base block.
+/// O(bodies), on workspaces the caller sized once.
+void moved_inertias(const ModelXd& model, const Eigen::VectorXd& q, KinematicsData<double, Dynamic>& kin,
+                    DynamicsData<double, Dynamic>& dyn, std::vector<double>& h) {
   forward_kinematics(model, kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), q);
   link_inertias(model, kin);
   composite_inertias(model, kin, dyn);
-  std::vector<double> h(static_cast<std::size_t>(model.num_bodies()), 0.0);
+  h.assign(static_cast<std::size_t>(model.num_bodies()), 0.0);
   h[0] = std::max(dyn.composite[0].mass, dyn.composite[0].rotational.diagonal().maxCoeff());  // R0 = 1
   for (int i = 1; i < model.num_bodies(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (model.body(i).moves()) h[k] = dyn.motion[k].dot(dyn.composite[k].apply(dyn.motion[k]));
   }
-  return h;
 }
 
 /// A moving joint whose column of H is zero: its subtree has mass (validate() checks that) but
@@ -48,8 +48,11 @@ int joint_moving_no_inertia(const ModelXd& model) {
   if (nq == 0) return -1;
   Eigen::VectorXd generic(nq);
   for (int c = 0; c < nq; ++c) generic(c) = 0.4 + 0.3 * std::sqrt(c + 2.0);  // irrational, off multiples of pi/2
-  const std::vector<double> at_zero = moved_inertias(model, Eigen::VectorXd::Zero(nq));
-  const std::vector<double> at_generic = moved_inertias(model, generic);
+  KinematicsData<double, Dynamic> kin(model);
+  DynamicsData<double, Dynamic> dyn(model);
+  std::vector<double> at_zero, at_generic;
+  moved_inertias(model, Eigen::VectorXd::Zero(nq), kin, dyn, at_zero);
+  moved_inertias(model, generic, kin, dyn, at_generic);
   double largest = 0;  // H's largest diagonal entry
   for (std::size_t k = 0; k < at_zero.size(); ++k) largest = std::max({largest, at_zero[k], at_generic[k]});
   const double zero = std::numeric_limits<double>::epsilon() * largest;

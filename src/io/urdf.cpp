@@ -2,14 +2,12 @@
 //
 // Steps: guard the input (regular file, size, NUL bytes); check with expat that it is
 // well-formed XML within the nesting and element limits; read the document with TinyXML
-// (urdfdom's own parser) for what urdfdom drops: the document order of joints (urdf2robot numbers children in that order) and the <axis> of
-// fixed joints (SPART reports it in `e`); check on it that the joints form a tree; give
-// revolute/prismatic joints without <limit> (SPART's models) a placeholder one; parse with
-// urdfdom while capturing its log (it logs and goes on after some errors); then number the
-// bodies and check the physics ourselves.
+// (urdfdom's own parser) for what urdfdom drops: the document order of joints (urdf2robot
+// numbers children in that order) and the <axis> of fixed joints (SPART reports it in `e`);
+// check on it that the joints form a tree; give revolute/prismatic joints without <limit>
+// (SPART's models) a placeholder one; parse with urdfdom while capturing its log (it logs and
+// goes on after some errors); then number the bodies and check the model (check_model).
 #include "spart/io/urdf.hpp"
-
-#include "spart/model/validate.hpp"
 
 #include <console_bridge/console.h>
 #include <expat.h>
