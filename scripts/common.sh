@@ -12,9 +12,10 @@ SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 # Cortex-M images (examples/embedded): the bare-metal GNU toolchain with newlib, and QEMU.
 SPART_EMBEDDED_PACKAGES=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm)
 
-# The test suite cross-compiled for aarch64 Linux and run under qemu-user (the aarch64 preset);
-# googletest holds the sources GoogleTest is built from for the target.
-SPART_AARCH64_PACKAGES=(g++-aarch64-linux-gnu qemu-user googletest)
+# The test suite cross-compiled for aarch64 Linux (clang, with the GNU cross toolchain's libstdc++
+# and binutils) and run under qemu-user (the aarch64 preset); googletest holds the sources
+# GoogleTest is built from for the target.
+SPART_AARCH64_PACKAGES=(clang g++-aarch64-linux-gnu qemu-user googletest)
 
 spart_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
