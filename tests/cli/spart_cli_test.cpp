@@ -32,10 +32,24 @@ std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
+/// This process's scratch directory, removed with everything in it when the tests end.
+const std::filesystem::path& scratch_dir() {
+  struct Directory {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("spart_cli_test_" + std::to_string(::getpid()));
+    Directory() { std::filesystem::create_directories(path); }
+    ~Directory() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Directory directory;
+  return directory.path;
+}
+
 /// Runs `spart ARGS` with stdout and stderr to files.
 ProgramRun spart(const std::string& args) {
-  const auto dir = std::filesystem::temp_directory_path() / ("spart_cli_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto& dir = scratch_dir();
   const std::string command = std::string("'") + SPART_CLI + "' " + args + " > '" + (dir / "out").string() + "' 2> '" +
                               (dir / "err").string() + "'";
   const int raw = std::system(command.c_str());
@@ -47,7 +61,7 @@ ProgramRun spart(const std::string& args) {
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("spart_cli_test_" + std::to_string(::getpid()) + "_" + name);
+  const auto p = scratch_dir() / name;
   std::ofstream(p) << text;
   return p.string();
 }
