@@ -20,9 +20,9 @@ if(SPART_WITH_URDF)
   target_sources(spart_io PRIVATE io/urdf.cpp io/load.cpp)
   target_link_libraries(spart_io PRIVATE urdfdom::urdfdom_model EXPAT::EXPAT)
 endif()
-# The loader's model checks run O(n) recursions over every body of a file (a 100,000-link chain in
+# The loader's model checks run O(n) passes over every body of a file (a 100,000-link chain in
 # the tests): at -O1 in Debug builds, so the sanitized suite stays quick (asserts and sanitizers
-# stay on; at -O0 that test took a minute under AddressSanitizer).
+# stay on; at -O0 that test takes several times longer under AddressSanitizer).
 set_source_files_properties(io/mass_properties.cpp io/urdf.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O1>")
 add_library(spart::io ALIAS spart_io)
 set_target_properties(spart_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)

@@ -194,7 +194,7 @@ if(SPART_WITH_URDF)
   add_executable(spart_urdf_test io/urdf_test.cpp)
   target_link_libraries(spart_urdf_test PRIVATE spart_test_support console_bridge::console_bridge GTest::gtest_main)
   # COST: CTest starts the costliest tests first, so that the longest (a 100,000-link chain,
-  # a minute under the sanitizers) runs beside the others instead of after them.
+  # among the slowest under the sanitizers) runs beside the others instead of after them.
   gtest_discover_tests(spart_urdf_test DISCOVERY_TIMEOUT 60 PROPERTIES COST 100)
 endif()
 

@@ -1,6 +1,6 @@
 // The loaders' policy on mass properties (docs/urdf.md, "Mass properties"): one text for the
 // URDF and the SPART robot-struct loaders, so that both refuse and warn in the same words.
-#include "spart/io/robot_json.hpp"
+#include "spart/io/mass_properties.hpp"
 
 #include "spart/dynamics/composite_inertia.hpp"
 #include "spart/kinematics/forward_kinematics.hpp"

@@ -1,6 +1,7 @@
 // SPART robot struct (JSON) -> spart::ModelXd.
 #include "spart/io/robot_json.hpp"
 
+#include "spart/io/mass_properties.hpp"
 #include "spart/model/validate.hpp"
 
 #include <nlohmann/json.hpp>

@@ -9,6 +9,8 @@
 // goes on after some errors); then number the bodies and check the model (check_model).
 #include "spart/io/urdf.hpp"
 
+#include "spart/io/mass_properties.hpp"
+
 #include <console_bridge/console.h>
 #include <expat.h>
 #include <urdf_parser/urdf_parser.h>

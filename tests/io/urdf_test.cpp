@@ -614,7 +614,7 @@ TEST(UrdfErrors, OnlyRegularFilesAreRead) {
   std::filesystem::remove_all(dir);
 }
 
-/// A 100,000-link chain loads (in about 4 s in a release build; the time is not asserted) and
+/// A 100,000-link chain loads (its time is not asserted: benchmarks measure speed) and
 /// is numbered along the chain; with a tree error it is refused before urdfdom links it (which
 /// would free the linked chain recursively).
 TEST(Urdf, LongChainLoads) {

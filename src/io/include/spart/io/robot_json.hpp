@@ -47,16 +47,6 @@ Loaded<NamedModel> robot_from_json_text(const std::string& text, const RobotJson
 /// Same from a file.
 Loaded<NamedModel> robot_from_json_file(const std::string& path, const RobotJsonOptions& options = {});
 
-/// The loaders' check of a built model (docs/urdf.md, "Mass properties"): check_magnitudes,
-/// validate() with the mass-property policy, and that every moving joint moves some inertia (a joint whose carried
-/// mass all lies on its axis makes H singular). `error` names the element; `warnings` lists,
-/// once per body, what the default accepts and the strict check would refuse.
-struct MassPropertyReport {
-  std::string error;
-  std::vector<std::string> warnings;
-};
-MassPropertyReport check_model(const NamedModel& named, bool strict_mass_properties);
-
 /// "link 'Link_EE' (body 5): inertia: ..." for a validation error, using the model's names.
 std::string format_error(const Error& error, const NamedModel& named);
 
