@@ -3,6 +3,7 @@
 #include "spart/dynamics/solve_6x6.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include <cmath>
