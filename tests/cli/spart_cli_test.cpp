@@ -2,13 +2,13 @@
 // and inputs against the file's outputs (SPART's own values), `spart info`, and the exit status
 // and message of bad input and bad usage.
 #include "../support/reference.hpp"
+#include "../support/scratch.hpp"
 #include "spart/version.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <algorithm>
@@ -30,21 +30,6 @@ std::string read_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-/// This process's scratch directory, removed with everything in it when the tests end.
-const std::filesystem::path& scratch_dir() {
-  struct Directory {
-    std::filesystem::path path =
-        std::filesystem::temp_directory_path() / ("spart_cli_test_" + std::to_string(::getpid()));
-    Directory() { std::filesystem::create_directories(path); }
-    ~Directory() {
-      std::error_code ignored;
-      std::filesystem::remove_all(path, ignored);
-    }
-  };
-  static const Directory directory;
-  return directory.path;
 }
 
 /// Runs `spart ARGS` with stdout and stderr to files.

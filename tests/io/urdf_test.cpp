@@ -2,6 +2,7 @@
 // for the reference files) and SPART's numbers at every reference state; real-world forms
 // load; bad input gets a message naming the element, never a crash or a hang.
 #include "../support/reference.hpp"
+#include "../support/scratch.hpp"
 #include "spart/io/evaluate.hpp"
 #include "spart/io/load.hpp"
 #include "spart/io/urdf.hpp"
@@ -10,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -588,18 +588,17 @@ TEST(UrdfErrors, SizeLimit) {
   io::UrdfOptions small;
   small.max_bytes = 100;
   EXPECT_NE(parse(robot(two_links()), small).error.find("bytes; the limit is 100"), std::string::npos);
-  const auto file = std::filesystem::temp_directory_path() / ("spart_urdf_size_" + std::to_string(::getpid()) + ".urdf");
+  const auto file = scratch_dir() / "size.urdf";
   std::ofstream(file) << robot(two_links());
   EXPECT_NE(io::model_from_urdf_file(file.string(), small).error.find("bytes; the limit is 100"), std::string::npos);
   EXPECT_TRUE(io::model_from_urdf_file(file.string()).ok());
-  std::filesystem::remove(file);
   // A regular file whose size is not known in advance (/proc reports 0) is read, bounded.
   const auto proc = io::model_from_urdf_file("/proc/self/status");
   EXPECT_NE(proc.error.find("/proc/self/status: malformed XML at line 1, column 1: syntax error"), std::string::npos) << proc.error;
 }
 
 TEST(UrdfErrors, OnlyRegularFilesAreRead) {
-  const auto dir = std::filesystem::temp_directory_path() / ("spart_urdf_test_" + std::to_string(::getpid()));
+  const auto dir = scratch_dir() / "regular_files";
   std::filesystem::create_directories(dir);
   auto error_of_file = [](const std::string& p) { return io::model_from_urdf_file(p).error; };
   EXPECT_NE(error_of_file((dir / "missing.urdf").string()).find("missing.urdf: no such file"), std::string::npos);
@@ -611,7 +610,6 @@ TEST(UrdfErrors, OnlyRegularFilesAreRead) {
   const std::string empty = (dir / "empty.urdf").string();
   std::ofstream(empty).close();
   EXPECT_NE(error_of_file(empty).find("malformed XML"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 /// A 100,000-link chain loads (its time is not asserted: benchmarks measure speed) and
