@@ -25,29 +25,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp
   DEPENDS ${SPART_EMBEDDED_REFERENCE} ${CMAKE_CURRENT_SOURCE_DIR}/control_loop.hpp
   COMMENT "expected values from the host")
 
-# An image: startup code, spart's core, the board's linker script, the core's Scalar.
-function(spart_image target)
-  add_executable(${target} ${ARGN} startup.cpp)
-  set_target_properties(${target} PROPERTIES SUFFIX .elf)
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-  target_link_libraries(${target} PRIVATE spart::spart)
-  # NDEBUG: an assert would bring fprintf, and with it the heap. EIGEN_NO_IO: no iostream code.
-  target_compile_definitions(${target} PRIVATE NDEBUG EIGEN_NO_IO)
-  # -fno-math-errno: sqrt without errno (newlib's reentrancy data stays out); -Wstack-usage: any
-  # frame over 8 kB or of unbounded size (alloca, variable-length arrays) is an error.
-  # -Wno-psabi: GCC's notes that passing some Eigen objects by value changed ABI in GCC 7.1 concern
-  # linking with code from older compilers; an image is built by one compiler.
-  target_compile_options(${target} PRIVATE -O2 -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-    -Wstack-usage=8192 -Werror=stack-usage=8192 -Wno-psabi)
-  if(SPART_ARM_SCALAR STREQUAL "float")
-    target_compile_definitions(${target} PRIVATE SPART_EMBEDDED_FLOAT)
-    target_compile_options(${target} PRIVATE -Wdouble-promotion)
-  endif()
-  # The image brings its own startup code (startup.cpp) and memory map (link.ld).
-  target_link_options(${target} PRIVATE -nostartfiles -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld
-    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
-  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
-endfunction()
+include(${CMAKE_CURRENT_SOURCE_DIR}/spart_image.cmake)
 
 spart_image(spart_controller main.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp)
 # Instruction counts per call (cost.cpp): QEMU with -icount shift=6 (64 ns per instruction).

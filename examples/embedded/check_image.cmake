@@ -14,6 +14,7 @@ if(NOT symbols MATCHES "[ \n][Tt] ${ENTRY}\n")
 endif()
 set(found)
 foreach(name malloc free calloc realloc _sbrk _malloc_r _free_r _realloc_r _calloc_r  # heap
+             pvPortMalloc vPortFree                                                     # FreeRTOS heap
              __cxa_throw __cxa_allocate_exception __cxa_begin_catch                    # exceptions
              printf _vfprintf_r puts fwrite fputs _write_r __sinit)                    # newlib stdio
   if(symbols MATCHES "[ \n][TtWwDdBbRr] ${name}\n")

@@ -4,6 +4,8 @@
 //   kinematics -> the end-effector's floating-base Jacobian and resolved motion-rate towards
 //   a point moving on a straight line (planar x, y) -> computed-torque joint torques for the
 //   floating base -> 10 plant steps of 1 ms (RK4 on the O(n) forward dynamics).
+// ArmController and ArmPlant are the two sides, which the FreeRTOS images run as separate tasks
+// (examples/freertos); ControlLoop runs them one after the other.
 // Fixed sizes, noexcept, no allocation: what a flight controller runs.
 #pragma once
 
@@ -28,78 +30,64 @@ struct LoopSetup {
   Vector3<Scalar> offset = Vector3<Scalar>::Zero();     ///< path of the reference point (m)
 };
 
+/// The flight computer's side of the loop: from a measured state to joint torques.
+/// sense() computes the kinematics and velocities of the measured state; control() then finds
+/// the end-effector's floating-base Jacobian, resolved motion-rate towards a point moving on a
+/// straight line (minimum-jerk timing), and computed-torque joint torques for the floating base.
 template <class Scalar, int N>
-class ControlLoop {
+class ArmController {
  public:
-  static constexpr int plant_steps_per_control = 10;
-  static constexpr Scalar control_period() { return Scalar(0.01); }
   static constexpr Scalar path_time() { return Scalar(2); }
 
-  explicit ControlLoop(const LoopSetup<Scalar, N>& setup)
-      : arm_(setup.arm), offset_(setup.offset), kin_(arm_.model), dyn_(arm_.model), plant_(arm_.model),
-        rates_(arm_.model, rates_options(arm_, setup.task_rows)), torques_(arm_.model, torque_options()) {
-    state_.joint_positions = setup.initial_joints;
-    q_ref_ = state_.joint_positions;
-    sense();
+  /// Starts at rest in the setup's initial joint angles (the reference line starts at the
+  /// end-effector's position there).
+  explicit ArmController(const LoopSetup<Scalar, N>& setup)
+      : arm_(setup.arm), offset_(setup.offset), kin_(arm_.model), dyn_(arm_.model),
+        rates_(arm_.model, rates_options(arm_, setup.task_rows)), torques_(arm_.model, torque_options()),
+        q_ref_(setup.initial_joints) {
+    sense(initial_state(setup));
     start_ = end_effector();
   }
 
-  /// One control period: the controller, then the plant steps it drives.
-  void step() noexcept {
-    control();
-    advance();
+  static FloatingBaseState<Scalar, N> initial_state(const LoopSetup<Scalar, N>& setup) noexcept {
+    FloatingBaseState<Scalar, N> x{};
+    x.joint_positions = setup.initial_joints;
+    return x;
   }
 
-  /// The kinematics and velocities of the current (measured) state: the start of every
-  /// control step on a flight computer.
-  void sense() noexcept {
-    update_kinematics(arm_.model, kin_, state_.base_rotation(), state_.base_position, state_.joint_positions,
-                      state_.base_velocity, state_.joint_rates);
+  /// The kinematics and velocities of a measured state: the start of every control step.
+  void sense(const FloatingBaseState<Scalar, N>& x) noexcept {
+    update_kinematics(arm_.model, kin_, x.base_rotation(), x.base_position, x.joint_positions, x.base_velocity,
+                      x.joint_rates);
+    joints_ = x.joint_positions;
   }
 
-  /// The rest of a control step, on the kinematics of sense(): the end-effector Jacobian and
-  /// resolved motion-rate, computed-torque joint torques.
-  void control() noexcept {
-    const Scalar t = Scalar(report_.steps) * control_period();
-    // Minimum-jerk timing along the line start -> start + offset.
+  /// The torques at time t (s since the start) on the kinematics of sense(); the joint
+  /// reference advances by dt (s, the time since the previous control step). False when the
+  /// rate or torque solve failed (the torques are then not to be applied).
+  bool control(Scalar t, Scalar dt) noexcept {
     const Scalar s = t < path_time() ? t / path_time() : Scalar(1);
     const Scalar blend = s * s * s * (Scalar(10) - Scalar(15) * s + Scalar(6) * s * s);
     const Scalar speed = t < path_time() ? Scalar(30) * s * s * (Scalar(1) - s) * (Scalar(1) - s) / path_time() : Scalar(0);
     const Vector3<Scalar> reference = start_ + blend * offset_;
     const Vector3<Scalar> p = end_effector();
     const Scalar error = (p - reference).norm();
-    if (error > report_.max_path_error) report_.max_path_error = error;
+    if (error > max_path_error_) max_path_error_ = error;
 
     Vector6<Scalar> twist = Vector6<Scalar>::Zero();
     twist.template tail<3>() = speed * offset_ + Scalar(5) * (reference - p);
     const Vector6<Scalar> momentum = Vector6<Scalar>::Zero();  // starts at rest, no external force
     const VectorN<Scalar, N>& qdot_ref = rates_(arm_.model, kin_, dyn_, twist, momentum);
-    q_ref_ += control_period() * qdot_ref;
+    q_ref_ += dt * qdot_ref;
     const VectorN<Scalar, N> zero = VectorN<Scalar, N>::Zero();
     const Matrix6N<Scalar, N> no_wrenches = Matrix6N<Scalar, N>::Zero();
-    const bool controlled = rates_.ok() && torques_(arm_.model, kin_, dyn_, state_.joint_positions, q_ref_, qdot_ref, zero,
-                                                    Vector6<Scalar>::Zero(), no_wrenches);
-    forces_.joints = torques_.torques();
-    report_.ok = report_.ok && controlled;
+    return rates_.ok() && torques_(arm_.model, kin_, dyn_, joints_, q_ref_, qdot_ref, zero, Vector6<Scalar>::Zero(),
+                                   no_wrenches);
   }
 
-  /// The plant over one control period (10 RK4 steps of the O(n) forward dynamics).
-  void advance() noexcept {
-    bool integrated = true;
-    for (int k = 0; k < plant_steps_per_control; ++k)
-      integrated = plant_.step(arm_.model, state_, control_period() / Scalar(plant_steps_per_control), forces_) && integrated;
-    report_.ok = report_.ok && integrated;
-    ++report_.steps;
-    sense();  // the next control step's kinematics (and the outcome's end-effector)
-  }
-
-  /// One plant step of 1 ms with the torques held.
-  bool plant_step() noexcept {
-    return plant_.step(arm_.model, state_, control_period() / Scalar(plant_steps_per_control), forces_);
-  }
-
-  const FloatingBaseState<Scalar, N>& state() const noexcept { return state_; }
-  const LoopReport<Scalar>& report() const noexcept { return report_; }
+  const VectorN<Scalar, N>& torques() const noexcept { return torques_.torques(); }
+  Scalar max_path_error() const noexcept { return max_path_error_; }
+  /// The end-effector's position in the state of the last sense().
   Vector3<Scalar> end_effector() const noexcept { return point_on_body(kin_, N, arm_.end_effector.p); }
   const Model<Scalar, N, N>& model() const noexcept { return arm_.model; }
   KinematicsData<Scalar, N>& kinematics() noexcept { return kin_; }
@@ -126,13 +114,87 @@ class ControlLoop {
   Vector3<Scalar> offset_;
   KinematicsData<Scalar, N> kin_;
   DynamicsData<Scalar, N> dyn_;
-  FloatingBasePlant<Scalar, N> plant_;
   ResolvedMotionRate<Scalar, N> rates_;
   ComputedTorque<Scalar, N> torques_;
-  typename FloatingBasePlant<Scalar, N>::Forces forces_{};
-  FloatingBaseState<Scalar, N> state_{};
-  VectorN<Scalar, N> q_ref_ = VectorN<Scalar, N>::Zero();
+  VectorN<Scalar, N> q_ref_;
+  VectorN<Scalar, N> joints_ = VectorN<Scalar, N>::Zero();  ///< of the last sense()
   Vector3<Scalar> start_ = Vector3<Scalar>::Zero();
+  Scalar max_path_error_ = Scalar(0);
+};
+
+/// The simulated arm standing in for the hardware: RK4 on the O(n) forward dynamics, the
+/// joint torques held over each step.
+template <class Scalar, int N>
+class ArmPlant {
+ public:
+  explicit ArmPlant(const LoopSetup<Scalar, N>& setup)
+      : model_(setup.arm.model), plant_(model_), state_(ArmController<Scalar, N>::initial_state(setup)) {}
+
+  /// One step of h seconds with the given joint torques; false when the step failed.
+  bool step(Scalar h, const VectorN<Scalar, N>& torques) noexcept {
+    forces_.joints = torques;
+    return plant_.step(model_, state_, h, forces_);
+  }
+  const FloatingBaseState<Scalar, N>& state() const noexcept { return state_; }
+
+ private:
+  Model<Scalar, N, N> model_;
+  FloatingBasePlant<Scalar, N> plant_;
+  FloatingBaseState<Scalar, N> state_;
+  typename FloatingBasePlant<Scalar, N>::Forces forces_{};
+};
+
+/// Controller and plant in one sequential loop (the bare-metal images and their host reference):
+/// each control period (100 Hz) runs the controller on the current state, then 10 plant steps
+/// of 1 ms with its torques.
+template <class Scalar, int N>
+class ControlLoop {
+ public:
+  static constexpr int plant_steps_per_control = 10;
+  static constexpr Scalar control_period() { return Scalar(0.01); }
+
+  explicit ControlLoop(const LoopSetup<Scalar, N>& setup) : controller_(setup), plant_(setup) {}
+
+  /// One control period: the controller, then the plant steps it drives.
+  void step() noexcept {
+    control();
+    advance();
+  }
+
+  /// The kinematics and velocities of the current (measured) state.
+  void sense() noexcept { controller_.sense(plant_.state()); }
+
+  /// The rest of a control step, on the kinematics of sense().
+  void control() noexcept {
+    const Scalar t = Scalar(report_.steps) * control_period();
+    report_.ok = controller_.control(t, control_period()) && report_.ok;
+    report_.max_path_error = controller_.max_path_error();
+  }
+
+  /// The plant over one control period, then the next control step's kinematics.
+  void advance() noexcept {
+    bool integrated = true;
+    for (int k = 0; k < plant_steps_per_control; ++k) integrated = plant_step() && integrated;
+    report_.ok = report_.ok && integrated;
+    ++report_.steps;
+    sense();
+  }
+
+  /// One plant step of 1 ms with the torques held.
+  bool plant_step() noexcept {
+    return plant_.step(control_period() / Scalar(plant_steps_per_control), controller_.torques());
+  }
+
+  const FloatingBaseState<Scalar, N>& state() const noexcept { return plant_.state(); }
+  const LoopReport<Scalar>& report() const noexcept { return report_; }
+  Vector3<Scalar> end_effector() const noexcept { return controller_.end_effector(); }
+  const Model<Scalar, N, N>& model() const noexcept { return controller_.model(); }
+  KinematicsData<Scalar, N>& kinematics() noexcept { return controller_.kinematics(); }
+  DynamicsData<Scalar, N>& dynamics() noexcept { return controller_.dynamics(); }
+
+ private:
+  ArmController<Scalar, N> controller_;
+  ArmPlant<Scalar, N> plant_;
   LoopReport<Scalar> report_{};
 };
 
@@ -182,10 +244,10 @@ struct Outcome {
   static constexpr int size = 15;
 };
 
-template <class Scalar>
-Outcome<Scalar> outcome(const ControlLoop<Scalar, 4>& loop) noexcept {
+template <class Scalar, int N>
+Outcome<Scalar> outcome(const FloatingBaseState<Scalar, N>& x, const Vector3<Scalar>& end_effector,
+                        Scalar max_path_error) noexcept {
   Outcome<Scalar> o;
-  const auto& x = loop.state();
   int k = 0;
   for (int i = 0; i < 4; ++i) o.values[k++] = x.joint_positions(i);
   for (int i = 0; i < 3; ++i) o.values[k++] = x.base_position(i);
@@ -193,10 +255,14 @@ Outcome<Scalar> outcome(const ControlLoop<Scalar, 4>& loop) noexcept {
   o.values[k++] = x.base_attitude.x();
   o.values[k++] = x.base_attitude.y();
   o.values[k++] = x.base_attitude.z();
-  const Vector3<Scalar> p = loop.end_effector();
-  for (int i = 0; i < 3; ++i) o.values[k++] = p(i);
-  o.values[k++] = loop.report().max_path_error;
+  for (int i = 0; i < 3; ++i) o.values[k++] = end_effector(i);
+  o.values[k++] = max_path_error;
   return o;
+}
+
+template <class Scalar>
+Outcome<Scalar> outcome(const ControlLoop<Scalar, 4>& loop) noexcept {
+  return outcome(loop.state(), loop.end_effector(), loop.report().max_path_error);
 }
 
 inline const char* const outcome_names[15] = {"q1", "q2", "q3", "q4", "r0x", "r0y", "r0z", "qw", "qx", "qy", "qz",

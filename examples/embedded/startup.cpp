@@ -1,7 +1,9 @@
 // Startup of the bare-metal image (Cortex-M, the mps2 boards' memory map in link.ld): the
 // vector table, then Reset_Handler enables the FPU, copies .data, zeroes .bss, runs the static
-// constructors, calls the application (controller_main) and exits with its status through semihosting. A fault exits with
-// status 3, so a crash ends the run instead of hanging it.
+// constructors, calls the application (controller_main) and exits with its status through
+// semihosting. A fault exits with status 3, naming the exception, so a crash ends the run
+// instead of hanging it. SVCall, PendSV and SysTick are weak entries: an RTOS port that defines
+// SVC_Handler, PendSV_Handler and SysTick_Handler (examples/freertos) takes them over.
 #include "semihosting.hpp"
 
 #include <cstdint>
@@ -16,10 +18,17 @@ int controller_main();  // the application (main.cpp); C++ does not let code cal
 void Reset_Handler();
 void spart_start();
 void Fault_Handler();
+void SVC_Handler() __attribute__((weak, alias("Fault_Handler")));
+void PendSV_Handler() __attribute__((weak, alias("Fault_Handler")));
+void SysTick_Handler() __attribute__((weak, alias("Fault_Handler")));
 }
 
 void Fault_Handler() {
-  spart::embedded::write("spart-embedded: fault\n");
+  std::uint32_t exception;
+  __asm__ volatile("mrs %0, ipsr" : "=r"(exception));
+  spart::embedded::Text t;
+  (t << "spart-embedded: fault (exception " << static_cast<unsigned>(exception & 0x1FFu)
+     << ": 2 NMI, 3 HardFault, 4 MemManage, 5 BusFault, 6 UsageFault)").print();
   spart::embedded::exit(3);
 }
 
@@ -46,8 +55,8 @@ void spart_start() {
 
 // The 16 system entries of the ARMv7-M vector table: initial stack pointer, reset, then NMI,
 // HardFault, MemManage, BusFault, UsageFault, 4 reserved, SVCall, DebugMonitor, reserved,
-// PendSV, SysTick. Every exception ends the run with status 3 (the images enable no interrupt
-// and need no IRQ entries).
+// PendSV, SysTick. Every exception not taken over ends the run with status 3 (the images enable
+// no interrupt and need no IRQ entries).
 __attribute__((section(".isr_vector"), used)) void* const vector_table[16] = {
     &_estack,
     reinterpret_cast<void*>(&Reset_Handler),
@@ -60,9 +69,9 @@ __attribute__((section(".isr_vector"), used)) void* const vector_table[16] = {
     nullptr,
     nullptr,
     nullptr,
-    reinterpret_cast<void*>(&Fault_Handler),  // SVCall
+    reinterpret_cast<void*>(&SVC_Handler),
     reinterpret_cast<void*>(&Fault_Handler),  // DebugMonitor
     nullptr,
-    reinterpret_cast<void*>(&Fault_Handler),  // PendSV
-    reinterpret_cast<void*>(&Fault_Handler),  // SysTick
+    reinterpret_cast<void*>(&PendSV_Handler),
+    reinterpret_cast<void*>(&SysTick_Handler),
 };
