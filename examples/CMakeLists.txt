@@ -17,9 +17,9 @@ else()
   message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss and spart-analysis are not built")
 endif()
 
-# The analysis program and the embedded loop's host reference: OFF in the sanitizer preset,
+# The analysis program and the embedded loops' host references: OFF in the sanitizer preset,
 # which runs their algorithms in the test suite (CI time; tests/CMakeLists.txt).
-option(SPART_BUILD_EXAMPLE_TOOLS "Build spart-analysis and spart-embedded-reference" ON)
+option(SPART_BUILD_EXAMPLE_TOOLS "Build spart-analysis, spart-embedded-reference and spart-freertos-reference" ON)
 
 # Workspace and manipulability of the planar exemplary arms (paper Fig. 5-7): CSV for
 # examples/analysis/plot.py.
@@ -33,4 +33,8 @@ endif()
 if(SPART_BUILD_EXAMPLE_TOOLS)
   add_executable(spart-embedded-reference embedded/reference.cpp)
   target_link_libraries(spart-embedded-reference PRIVATE spart::spart spart_warnings)
+  # The same for the FreeRTOS images (examples/freertos): the tasks' schedule run in order.
+  add_executable(spart-freertos-reference freertos/reference.cpp)
+  target_include_directories(spart-freertos-reference PRIVATE embedded)
+  target_link_libraries(spart-freertos-reference PRIVATE spart::spart spart_warnings)
 endif()

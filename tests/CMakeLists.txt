@@ -171,6 +171,9 @@ endif()
 if(TARGET spart-embedded-reference)  # the embedded control loop on the host tracks its path
   add_test(NAME spart_embedded_reference COMMAND spart-embedded-reference)
 endif()
+if(TARGET spart-freertos-reference)  # so does the FreeRTOS images' schedule, run in order
+  add_test(NAME spart_freertos_reference COMMAND spart-freertos-reference)
+endif()
 
 if(TARGET spart-analysis)
   # small runs: the sanitizer build runs them at -O0

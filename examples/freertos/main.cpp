@@ -1,0 +1,349 @@
+// The NPS arm's controller as FreeRTOS tasks (Cortex-M7 in double, Cortex-M4F in float), with
+// the simulated arm as the task that stands in for the hardware:
+//   plant      1 kHz, highest priority: one RK4 step of the O(n) forward dynamics per tick,
+//              publishes the sensed state, applies the torques due (flight_loop.hpp);
+//   controller 100 Hz: kinematics, floating-base Jacobian, resolved motion-rate and computed
+//              torque from the sample of its release, torques due at its deadline;
+//   monitor    lowest: a telemetry line every simulated second, the checks at the end.
+// Every task, stack and kernel object is static; the image links no heap. Each job is paced by
+// xTaskDelayUntil and timed in CPU time (the board's 25 MHz timer read at every context
+// switch). A job that ends after its next release is a deadline miss; what follows one is in
+// docs/embedded.md ("Running under FreeRTOS": overruns). After run_ms the monitor compares the
+// outcome with the host's (expected_rtos.hpp), prints the report and ends the run:
+//   0 every deadline met, outcome as on the host, every stack margin >= 25 %
+//   1 a check failed        2 deadline misses, each followed by the safe command
+//   3 fault (startup.cpp)   4 failed configASSERT   5 stack overflow
+#include "expected_rtos.hpp"
+#include "flight_loop.hpp"
+#include "semihosting.hpp"
+
+#include <FreeRTOS.h>
+#include <task.h>
+
+#include <atomic>
+#include <cstdint>
+#include <new>
+
+#ifdef SPART_EMBEDDED_FLOAT
+using Scalar = float;
+// The host's float schedule differs from its double one by host_float_error (8e-5 over the
+// 10 s); the target's float rounds differently (fused multiply-adds): 10x that, rounded up.
+constexpr double tolerance = 1e-3;
+static_assert(10 * spart::embedded::host_float_error <= tolerance, "the float tolerance no longer allows 10x the host's");
+#else
+using Scalar = double;
+// Same IEEE double arithmetic as the host; only contraction to fused multiply-adds and libm's
+// last bits differ, over 10,000 RK4 steps of a stable closed loop. 1e-12 still catches any
+// real difference, such as a torque applied one step early or late.
+constexpr double tolerance = 1e-12;
+#endif
+
+namespace {
+
+using namespace spart::embedded;
+constexpr int joints = 4;
+using Plant = PlantJob<Scalar, joints>;
+using Controller = ControllerJob<Scalar, joints>;
+
+// ---- time: the board's CMSDK APB timer 0, a 32-bit down-counter at 25 MHz (40 ns) ----------
+constexpr std::uint32_t timer_hz = 25000000u;
+volatile std::uint32_t& reg(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
+constexpr std::uint32_t timer_ctrl = 0x40000000u, timer_value = 0x40000004u, timer_reload = 0x40000008u;
+void start_timer() {
+  reg(timer_ctrl) = 0;
+  reg(timer_reload) = 0xFFFFFFFFu;
+  reg(timer_value) = 0xFFFFFFFFu;
+  reg(timer_ctrl) = 1u;  // enable, no interrupt
+}
+inline std::uint32_t now() { return 0xFFFFFFFFu - reg(timer_value); }  // counts since start_timer
+
+// ---- CPU time per task, kept by the kernel's trace hooks (FreeRTOSConfig.h) ------------------
+enum TaskIndex { plant_task, controller_task, monitor_task, task_count, idle_task = task_count };
+const char* const task_names[task_count] = {"plant", "controller", "monitor"};
+TaskHandle_t handles[task_count + 1] = {};
+struct CpuClock {
+  std::uint64_t busy = 0;   // timer counts spent running
+  std::uint32_t since = 0;  // switched in at
+};
+CpuClock clocks[task_count + 1];
+
+int index_of(const void* task) {
+  for (int i = 0; i <= task_count; ++i)
+    if (handles[i] == task) return i;
+  return -1;
+}
+
+/// CPU time of the calling task so far, in timer counts.
+std::uint64_t cpu_time(TaskIndex self) {
+  taskENTER_CRITICAL();
+  const std::uint64_t t = clocks[self].busy + (now() - clocks[self].since);
+  taskEXIT_CRITICAL();
+  return t;
+}
+
+/// Per task: releases, misses and the CPU time of its jobs.
+struct JobStats {
+  std::atomic<std::uint32_t> releases{0};
+  std::atomic<std::uint32_t> misses{0};   // jobs that ended after their next release
+  std::atomic<std::uint32_t> skipped{0};  // releases not run because of a miss
+  std::uint32_t worst = 0;                // timer counts
+  std::uint64_t total = 0;
+  void add(std::uint64_t counts) {
+    const auto c = static_cast<std::uint32_t>(counts);
+    if (c > worst) worst = c;
+    total += c;
+  }
+};
+JobStats stats[task_count];
+std::atomic<std::uint32_t> safe_commands{0}, stale_samples{0}, failed_steps{0}, recoveries{0};
+std::atomic<bool> plant_done{false}, controller_done{false};
+bool plant_ok = true;
+
+// ---- the jobs and what they exchange, in static storage ---------------------------------------
+alignas(Plant) unsigned char plant_storage[sizeof(Plant)];
+alignas(Controller) unsigned char controller_storage[sizeof(Controller)];
+alignas(Mailbox<Sample<Scalar, joints>>) unsigned char sensed_storage[sizeof(Mailbox<Sample<Scalar, joints>>)];
+alignas(Mailbox<Command<Scalar, joints>>) unsigned char commanded_storage[sizeof(Mailbox<Command<Scalar, joints>>)];
+Plant* plant = nullptr;
+Controller* controller = nullptr;
+Mailbox<Sample<Scalar, joints>>* sensed = nullptr;
+Mailbox<Command<Scalar, joints>>* commanded = nullptr;
+
+// Stacks in words (uxTaskGetStackHighWaterMark's unit); sized from the measured high-water
+// marks with the margin the test asks for (>= 25 % never touched).
+constexpr std::uint32_t stack_words[task_count] = {1024, 1280, 768};
+StackType_t plant_stack[stack_words[plant_task]];
+StackType_t controller_stack[stack_words[controller_task]];
+StackType_t monitor_stack[stack_words[monitor_task]];
+StaticTask_t tcbs[task_count];
+
+// ---- the tasks --------------------------------------------------------------------------------
+void plant_main(void*) {
+  TickType_t release = xTaskGetTickCount();
+  for (;;) {
+    xTaskDelayUntil(&release, plant_period_ms);
+    const std::uint64_t start = cpu_time(plant_task);
+    plant_ok = plant->run(*sensed, *commanded) && plant_ok;
+    stats[plant_task].add(cpu_time(plant_task) - start);
+    stats[plant_task].releases.fetch_add(1, std::memory_order_relaxed);
+    const TickType_t end = xTaskGetTickCount();
+    if (end > release) {  // ended after its next release: skip to the next one still ahead
+      stats[plant_task].misses.fetch_add(1, std::memory_order_relaxed);
+      stats[plant_task].skipped.fetch_add(end - release, std::memory_order_relaxed);
+      release = end;
+    }
+    if (plant->step() >= run_ms) {
+      plant_done = true;
+      vTaskSuspend(nullptr);
+    }
+  }
+}
+
+void controller_main_task(void*) {
+  TickType_t release = xTaskGetTickCount();
+  bool after_safe = false;
+  for (;;) {
+    if (release >= run_ms) {
+      controller_done = true;
+      vTaskSuspend(nullptr);
+    }
+    const std::uint64_t start = cpu_time(controller_task);
+    const ControlResult result = controller->compute(*sensed, release);
+    // Hand the torques over only before the deadline: checked and published with the tick
+    // masked, so the plant's job at the deadline either sees them or the miss is counted.
+    taskENTER_CRITICAL();
+    const bool on_time = xTaskGetTickCount() < release + control_period_ms;
+    if (on_time && result == ControlResult::ok) commanded->publish(controller->command());
+    taskEXIT_CRITICAL();
+    if (!on_time || result != ControlResult::ok) {
+      commanded->publish(Controller::safe_command());
+      safe_commands.fetch_add(1, std::memory_order_relaxed);
+      if (result == ControlResult::stale_sample) stale_samples.fetch_add(1, std::memory_order_relaxed);
+      if (result == ControlResult::failed) failed_steps.fetch_add(1, std::memory_order_relaxed);
+      after_safe = true;
+    } else if (after_safe) {
+      recoveries.fetch_add(1, std::memory_order_relaxed);
+      after_safe = false;
+    }
+    stats[controller_task].add(cpu_time(controller_task) - start);
+    stats[controller_task].releases.fetch_add(1, std::memory_order_relaxed);
+    if (!on_time) {  // resume at the next release still ahead, with a fresh sample
+      const TickType_t end = xTaskGetTickCount();
+      const TickType_t next = (end / control_period_ms + 1) * control_period_ms;
+      stats[controller_task].misses.fetch_add(1, std::memory_order_relaxed);
+      stats[controller_task].skipped.fetch_add((next - release) / control_period_ms - 1, std::memory_order_relaxed);
+      release = next - control_period_ms;
+    }
+    xTaskDelayUntil(&release, control_period_ms);
+  }
+}
+
+double microseconds(std::uint64_t counts) { return static_cast<double>(counts) * 1e6 / timer_hz; }
+double instructions_per_count = 0;  // calibrated before the scheduler starts
+
+/// Instructions of 2n (a subs/bne loop), timed: the emulated (or real) instruction rate.
+void calibrate() {
+  const std::uint32_t a = now();
+  int n = 100000;
+  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  const std::uint32_t b = now();
+  instructions_per_count = 200000.0 / static_cast<double>(b - a);
+}
+
+void telemetry(TickType_t tick) {
+  Sample<Scalar, joints> s;
+  const bool read = sensed->read(s);
+  Text t;
+  (t << "t " << static_cast<unsigned long>(tick) << " ms: step " << static_cast<unsigned long>(s.step) << (read ? "" : " (unread)")
+     << ", q " << s.state.joint_positions(0) << " " << s.state.joint_positions(1) << " " << s.state.joint_positions(2)
+     << " " << s.state.joint_positions(3) << ", control jobs " << stats[controller_task].releases.load()
+     << ", misses plant " << stats[plant_task].misses.load() << " controller " << stats[controller_task].misses.load())
+      .print();
+}
+
+int report(std::uint64_t elapsed) {
+  Text t;
+  const double mips = instructions_per_count * timer_hz / 1e6;
+  const double tick_us = microseconds(elapsed) / static_cast<double>(xTaskGetTickCount());
+  (t << "spart-freertos: " << (sizeof(Scalar) == 4 ? "float" : "double") << ", emulated clock " << mips << " MIPS, "
+     << static_cast<unsigned long>(run_ms) << " plant steps in " << static_cast<unsigned long>(xTaskGetTickCount())
+     << " ticks of " << tick_us << " us (by the timer)").print();
+  Sample<Scalar, joints> last;
+  const bool read = sensed->read(last);
+  auto& c = controller->controller();
+  c.sense(last.state);
+  const auto got = outcome(last.state, c.end_effector(), c.max_path_error());
+  double worst = 0;
+  int worst_index = 0;
+  for (int i = 0; i < got.size; ++i) {
+    double d = static_cast<double>(got.values[i]) - expected[i];
+    d = d < 0 ? -d : d;
+    if (!(d <= worst)) {  // NaN counts as worst
+      worst = d;
+      worst_index = i;
+    }
+  }
+  const bool match = read && last.step == run_ms && plant_ok && worst <= tolerance;
+  (t << "end-effector " << got.values[11] << " " << got.values[12] << " m, max path error " << got.values[14]
+     << " m; largest difference from the host (double): " << worst << " (" << outcome_names[worst_index]
+     << "), tolerance " << tolerance << (match ? "" : " MISMATCH")).print();
+
+  bool stacks_ok = true;
+  for (int i = 0; i < task_count; ++i) {
+    const JobStats& j = stats[i];
+    const std::uint32_t releases = j.releases.load();
+    const double mean = releases ? static_cast<double>(j.total) / releases : 0.0;
+    const std::uint32_t free_words = static_cast<std::uint32_t>(uxTaskGetStackHighWaterMark(handles[i]));
+    const std::uint32_t margin = 100u * free_words / stack_words[i];
+    stacks_ok = stacks_ok && margin >= 25u;
+    (t << "task " << task_names[i] << ": jobs " << releases << ", deadline misses " << j.misses.load() << ", skipped "
+       << j.skipped.load() << ", job CPU worst " << microseconds(j.worst) << " us ("
+       << static_cast<long>(j.worst * instructions_per_count + 0.5) << " instructions), mean " << mean * 1e6 / timer_hz
+       << " us, CPU " << 100.0 * static_cast<double>(clocks[i].busy) / static_cast<double>(elapsed) << " %, stack "
+       << 4u * (stack_words[i] - free_words) << " of " << 4u * stack_words[i] << " bytes (" << margin << " % free)")
+        .print();
+  }
+  // What the kernel and its interrupts took: all the time not spent in a task or idle. With it,
+  // the demand of one control period at worst (10 plant jobs and a control job): the slowest
+  // clock at which every deadline is met.
+  std::uint64_t in_tasks = clocks[idle_task].busy;
+  for (int i = 0; i < task_count; ++i) in_tasks += clocks[i].busy;
+  const double kernel_share = 1.0 - static_cast<double>(in_tasks) / static_cast<double>(elapsed);
+  const double period_demand = (10.0 * stats[plant_task].worst + stats[controller_task].worst) * instructions_per_count +
+                               kernel_share * (mips * 1e4);  // instructions per 10 ms
+  (t << "kernel and interrupts " << 100.0 * kernel_share << " % of the CPU; a control period needs "
+     << static_cast<long>(period_demand + 0.5) << " instructions at worst: every deadline met from "
+     << period_demand / 1e4 << " MIPS").print();
+  (t << "controller: safe commands " << safe_commands.load() << " (stale samples " << stale_samples.load()
+     << ", failed steps " << failed_steps.load() << "), recovered " << recoveries.load() << " times; plant: zero torque for "
+     << plant->safe_steps() << " steps in " << plant->safe_episodes() << " episodes, commands missing at their step "
+     << plant->missed_commands()).print();
+
+  const std::uint32_t misses =
+      stats[plant_task].misses.load() + stats[controller_task].misses.load() + plant->missed_commands();
+  const std::uint32_t controller_trouble = stats[controller_task].misses.load() + stale_samples.load() +
+                                           failed_steps.load() + plant->missed_commands();
+  // The overrun behaviour took effect: after trouble in the controller the plant's drives held
+  // zero torque (the safe command) for at least one step, and only then.
+  const bool safe_applied = (controller_trouble > 0) == (plant->safe_steps() > 0);
+  int status = 1;
+  const char* verdict = "FAIL";
+  if (misses == 0 && safe_commands.load() == 0 && match && stacks_ok) {
+    status = 0;
+    verdict = "PASS";
+  } else if (misses > 0 && safe_applied && stacks_ok) {
+    status = 2;
+    verdict = "DEADLINE-MISSES";
+  }
+  (t << "spart-freertos: result " << verdict << " (status " << status << ")").print();
+  return status;
+}
+
+void monitor_main(void*) {
+  handles[idle_task] = xTaskGetIdleTaskHandle();  // (known once the scheduler runs; idle has not run yet)
+  const std::uint32_t started = now();
+  TickType_t release = xTaskGetTickCount();
+  while (release < run_ms) {
+    xTaskDelayUntil(&release, 1000);
+    const std::uint64_t start = cpu_time(monitor_task);
+    telemetry(release);
+    stats[monitor_task].add(cpu_time(monitor_task) - start);
+    stats[monitor_task].releases.fetch_add(1, std::memory_order_relaxed);
+  }
+  // The plant and the controller stop after run_ms; wait (bounded) for a late one.
+  for (int i = 0; i < 1000 && !(plant_done && controller_done); ++i) vTaskDelay(10);
+  const std::uint64_t elapsed = now() - started;
+  if (!(plant_done && controller_done)) {
+    Text t;
+    (t << "spart-freertos: the tasks did not finish 10 s after the end of the run").print();
+    (t << "spart-freertos: result FAIL (status 1)").print();
+    spart::embedded::exit(1);
+  }
+  spart::embedded::exit(report(elapsed));
+}
+
+}  // namespace
+
+extern "C" {
+
+void spart_rtos_switched_in(const void* task) {
+  const int i = index_of(task);
+  if (i >= 0) clocks[i].since = now();
+}
+void spart_rtos_switched_out(const void* task) {
+  const int i = index_of(task);
+  if (i >= 0) clocks[i].busy += now() - clocks[i].since;
+}
+
+void spart_rtos_assert_failed(const char* file, int line) {
+  Text t;
+  (t << "spart-freertos: configASSERT failed at " << file << ":" << line).print();
+  spart::embedded::exit(4);
+}
+
+void vApplicationStackOverflowHook(TaskHandle_t, char* name) {
+  Text t;
+  (t << "spart-freertos: stack overflow in task " << name).print();
+  spart::embedded::exit(5);
+}
+
+int controller_main() {  // called by Reset_Handler (startup.cpp)
+  start_timer();
+  calibrate();
+  const auto setup = nps_setup<Scalar>();
+  plant = new (plant_storage) Plant(setup);
+  controller = new (controller_storage) Controller(setup);
+  sensed = new (sensed_storage) Mailbox<Sample<Scalar, joints>>();
+  commanded = new (commanded_storage) Mailbox<Command<Scalar, joints>>();
+  plant->start(*sensed);
+  handles[plant_task] = xTaskCreateStatic(plant_main, "plant", stack_words[plant_task], nullptr, 3, plant_stack,
+                                          &tcbs[plant_task]);
+  handles[controller_task] = xTaskCreateStatic(controller_main_task, "controller", stack_words[controller_task],
+                                               nullptr, 2, controller_stack, &tcbs[controller_task]);
+  handles[monitor_task] = xTaskCreateStatic(monitor_main, "monitor", stack_words[monitor_task], nullptr, 1,
+                                            monitor_stack, &tcbs[monitor_task]);
+  vTaskStartScheduler();  // does not return
+  return 1;
+}
+
+}  // extern "C"
