@@ -69,8 +69,8 @@ target_link_libraries(spart_freertos PRIVATE freertos_kernel)
 enable_testing()
 # The same image at several emulated clocks (QEMU -icount shift=N: 2^N ns per instruction, so
 # 1000 / 2^N MIPS). Each run passes only with every deadline met, the host's outcome, every
-# stack margin >= 25 % and status 0; at the slow clock the image must report the misses, apply
-# the safe command and exit with status 2.
+# stack margin >= 25 % and status 0; at the slow clock (where the plant cannot keep 1 kHz) the
+# image must report the misses, apply the safe command and exit with status 2.
 set(SPART_FREERTOS_SHIFTS 2 3 4 CACHE STRING "-icount shifts at which every deadline must be met")
 set(SPART_FREERTOS_SLOW_SHIFT 5 CACHE STRING "-icount shift too slow for the controller")
 set(run ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_freertos> -DMACHINE=${SPART_ARM_QEMU_MACHINE})
@@ -80,5 +80,12 @@ foreach(shift IN LISTS SPART_FREERTOS_SHIFTS)
 endforeach()
 add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_overrun
   COMMAND ${run} -DSHIFT=${SPART_FREERTOS_SLOW_SHIFT} -DSTATUS=2 "-DEXPECT=zero torque for [1-9][0-9]* steps" ${script})
+# The path of a control job that ends late, at a clock where the plant keeps its deadlines:
+# every 100th control job (10 in the run) does 200,000 more instructions, so it misses its
+# deadline; the plant must keep every deadline, and the controller must recover each time.
+add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_late_job
+  COMMAND ${run} -DSHIFT=4 -DSTATUS=2 -DARGUMENT=overload=200000/100
+          "-DEXPECT=task plant: jobs 10000, deadline misses 0,.*task controller: jobs [0-9]+, deadline misses 10,.*recovered 10 times"
+          ${script})
 add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_symbols
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_freertos> -P ${CMAKE_CURRENT_SOURCE_DIR}/../embedded/check_image.cmake)

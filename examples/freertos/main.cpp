@@ -8,10 +8,11 @@
 // Every task, stack and kernel object is static; the image links no heap. Each job is paced by
 // xTaskDelayUntil and timed in CPU time (the board's 25 MHz timer read at every context
 // switch). A job that ends after its next release is a deadline miss; what follows one is in
-// docs/embedded.md ("Running under FreeRTOS": overruns). After run_ms the monitor compares the
-// outcome with the host's (expected_rtos.hpp), prints the report and ends the run:
-//   0 every deadline met, outcome as on the host, every stack margin >= 25 %
-//   1 a check failed        2 deadline misses, each followed by the safe command
+// docs/embedded.md ("Running under FreeRTOS", "Deadlines, overruns and faults"). After run_ms
+// the monitor compares the outcome with the host's (expected_rtos.hpp), prints the report and
+// ends the run:
+//   0 every deadline met, outcome as on the host, every stack margin >= 25 %, a 1 ms tick
+//   1 a check failed        2 deadline misses, after which the drives held the safe command
 //   3 fault (startup.cpp)   4 failed configASSERT   5 stack overflow
 #include "expected_rtos.hpp"
 #include "flight_loop.hpp"
@@ -117,6 +118,63 @@ StackType_t controller_stack[stack_words[controller_task]];
 StackType_t monitor_stack[stack_words[monitor_task]];
 StaticTask_t tcbs[task_count];
 
+// ---- a test of the overrun path: extra work in some control jobs ------------------------------
+// `-semihosting-config ...,arg=spart_freertos,arg=overload=N/K` makes every K-th control job
+// (jobs K/2, K/2 + K, ...) run N more instructions, as a heavier control law would, so that a
+// run shows a control job finishing late, the safe command, the skipped release and the
+// recovery while the plant keeps its deadlines. Without the argument no job carries extra work.
+struct Overload {
+  std::uint32_t instructions = 0;
+  std::uint32_t every = 0;
+};
+Overload overload;
+
+void burn(std::uint32_t instructions) {
+  std::uint32_t n = instructions / 2 + 1;
+  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+/// The number after `key` in text (0 when absent), and where it ends.
+std::uint32_t number_after(const char* text, const char* key, const char** end) {
+  for (const char* p = text; *p; ++p) {
+    const char* k = key;
+    const char* q = p;
+    while (*k && *q == *k) {
+      ++k;
+      ++q;
+    }
+    if (*k) continue;
+    std::uint32_t v = 0;
+    while (*q >= '0' && *q <= '9') v = 10u * v + static_cast<std::uint32_t>(*q++ - '0');
+    *end = q;
+    return v;
+  }
+  *end = text;
+  return 0;
+}
+
+/// SYS_GET_CMDLINE: the arguments QEMU was given after the image (`arg=` of -semihosting-config).
+void read_arguments() {
+  static char line[128];
+  struct {
+    char* buffer;
+    int size;
+  } block = {line, static_cast<int>(sizeof line)};
+  if (semihost(0x15, &block) != 0) return;
+  const char* rest = line;
+  overload.instructions = number_after(line, "overload=", &rest);
+  const char* after = rest;
+  if (*rest == '/') overload.every = number_after(rest, "/", &after);
+  if (overload.instructions > 0 && overload.every > 0) {
+    Text t;
+    (t << "spart-freertos: test of the overrun path: " << overload.instructions << " more instructions in every "
+       << overload.every << "th control job")
+        .print();
+  } else {
+    overload = Overload{};
+  }
+}
+
 // ---- the tasks --------------------------------------------------------------------------------
 void plant_main(void*) {
   TickType_t release = xTaskGetTickCount();
@@ -149,6 +207,8 @@ void controller_main_task(void*) {
     }
     const std::uint64_t start = cpu_time(controller_task);
     const ControlResult result = controller->compute(*sensed, release);
+    const std::uint32_t job = stats[controller_task].releases.load(std::memory_order_relaxed);
+    if (overload.every > 0 && job % overload.every == overload.every / 2) burn(overload.instructions);
     // Hand the torques over only before the deadline: checked and published with the tick
     // masked, so the plant's job at the deadline either sees them or the miss is counted.
     taskENTER_CRITICAL();
@@ -208,6 +268,10 @@ int report(std::uint64_t elapsed) {
   (t << "spart-freertos: " << (sizeof(Scalar) == 4 ? "float" : "double") << ", emulated clock " << mips << " MIPS, "
      << static_cast<unsigned long>(run_ms) << " plant steps in " << static_cast<unsigned long>(xTaskGetTickCount())
      << " ticks of " << tick_us << " us (by the timer)").print();
+  // The periods are in ticks: a tick that is not 1 ms (a wrong configCPU_CLOCK_HZ, or an
+  // emulator whose timers disagree) would make every figure wrong.
+  const bool tick_ok = tick_us > 990.0 && tick_us < 1010.0;
+  if (!tick_ok) (t << "the tick is not 1 ms by the timer: the periods are wrong").print();
   Sample<Scalar, joints> last;
   const bool read = sensed->read(last);
   auto& c = controller->controller();
@@ -268,10 +332,10 @@ int report(std::uint64_t elapsed) {
   const bool safe_applied = (controller_trouble > 0) == (plant->safe_steps() > 0);
   int status = 1;
   const char* verdict = "FAIL";
-  if (misses == 0 && safe_commands.load() == 0 && match && stacks_ok) {
+  if (misses == 0 && safe_commands.load() == 0 && match && stacks_ok && tick_ok) {
     status = 0;
     verdict = "PASS";
-  } else if (misses > 0 && safe_applied && stacks_ok) {
+  } else if (misses > 0 && safe_applied && stacks_ok && tick_ok) {
     status = 2;
     verdict = "DEADLINE-MISSES";
   }
@@ -330,6 +394,7 @@ void vApplicationStackOverflowHook(TaskHandle_t, char* name) {
 int controller_main() {  // called by Reset_Handler (startup.cpp)
   start_timer();
   calibrate();
+  read_arguments();
   const auto setup = nps_setup<Scalar>();
   plant = new (plant_storage) Plant(setup);
   controller = new (controller_storage) Controller(setup);
