@@ -265,6 +265,26 @@ Outcome<Scalar> outcome(const ControlLoop<Scalar, 4>& loop) noexcept {
   return outcome(loop.state(), loop.end_effector(), loop.report().max_path_error);
 }
 
+/// The largest |got - reference| and its index; a NaN is the largest of all (the first one found).
+template <class Scalar>
+double largest_difference(const Outcome<Scalar>& got, const double (&reference)[15], int& index) noexcept {
+  double worst = 0;
+  index = 0;
+  for (int i = 0; i < got.size; ++i) {
+    const double d = static_cast<double>(got.values[i]) - reference[i];
+    if (d != d) {
+      index = i;
+      return d;
+    }
+    const double magnitude = d < 0 ? -d : d;
+    if (magnitude > worst) {
+      worst = magnitude;
+      index = i;
+    }
+  }
+  return worst;
+}
+
 inline const char* const outcome_names[15] = {"q1", "q2", "q3", "q4", "r0x", "r0y", "r0z", "qw", "qx", "qy", "qz",
                                                "eex", "eey", "eez", "max_path_error"};
 

@@ -5,6 +5,7 @@
 // reads, for the NPS arm (4 joints) and a 7-joint arm on a floating base, in its Scalar (double
 // on the M7, float on the M4F). Exact to about one instruction; repeatable run to run.
 #include "control_loop.hpp"
+#include "board.hpp"
 #include "semihosting.hpp"
 
 #include <cstdint>
@@ -18,7 +19,7 @@ using Scalar = double;
 
 namespace {
 
-volatile std::uint32_t& reg(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
+using spart::embedded::reg;
 constexpr std::uint32_t syst_csr = 0xE000E010u, syst_rvr = 0xE000E014u, syst_cvr = 0xE000E018u;
 
 inline std::uint32_t now() { return reg(syst_cvr); }  // counts down, 24 bits
@@ -30,8 +31,7 @@ double ticks_per_instruction = 0;
 /// Ticks of 2n instructions (a subs/bne loop).
 std::uint32_t known_loop(int n) {
   const std::uint32_t a = now();
-  int r0 = n;
-  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(r0) : : "cc");
+  spart::embedded::spin(static_cast<std::uint32_t>(n));
   const std::uint32_t b = now();
   return ticks(a, b) - overhead;
 }

@@ -62,16 +62,8 @@ extern "C" int controller_main() {  // called by Reset_Handler (startup.cpp)
   for (int k = 1; k < spart::embedded::loop_steps; ++k) loop->step();
 
   const auto got = spart::embedded::outcome(*loop);
-  double worst = 0;
   int worst_index = 0;
-  for (int i = 0; i < got.size; ++i) {
-    double d = static_cast<double>(got.values[i]) - spart::embedded::expected[i];
-    d = d < 0 ? -d : d;
-    if (!(d <= worst)) {  // NaN counts as worst
-      worst = d;
-      worst_index = i;
-    }
-  }
+  const double worst = spart::embedded::largest_difference(got, spart::embedded::expected, worst_index);
   const bool stack_ok = _sstack == paint;  // the bottom word untouched: no overflow
   const bool match = loop->report().ok && worst <= tolerance && stack_ok;
   Text t;

@@ -28,7 +28,8 @@ void Fault_Handler() {
   __asm__ volatile("mrs %0, ipsr" : "=r"(exception));
   spart::embedded::Text t;
   (t << "spart-embedded: fault (exception " << static_cast<unsigned>(exception & 0x1FFu)
-     << ": 2 NMI, 3 HardFault, 4 MemManage, 5 BusFault, 6 UsageFault)").print();
+     << ": 2 NMI, 3 HardFault, 4 MemManage, 5 BusFault, 6 UsageFault, 11 SVCall, 12 DebugMonitor, 14 PendSV, "
+        "15 SysTick)").print();
   spart::embedded::exit(3);
 }
 

@@ -5,7 +5,7 @@
 // Timing (logical execution time): the plant job of tick m integrates the millisecond before m
 // with the torques held and publishes the state x(m) as sample m. The controller's job released
 // at tick 10k reads sample 10k and publishes its torques tagged "apply at step 10k + 10", its
-// deadline; the plant takes a command at the first step at or after its tag. So the torques
+// deadline; the plant applies a command at the step of its tag. So the torques
 // applied never depend on how long a control job took, only on whether it met its deadline:
 // the images and the host give the same numbers.
 #pragma once
@@ -18,10 +18,12 @@
 namespace spart::embedded {
 
 /// The latest value of T, written by one task and read by others on the same core. Two slots
-/// and a sequence number: the writer fills the slot not being read, then publishes it by
-/// advancing the sequence. A reader that preempts the writer reads the previous slot, whole.
-/// A reader preempted by the writer sees the sequence move and copies again, at most
-/// `attempts` times (a bounded loop: read() then reports failure).
+/// and a sequence number: the writer fills the slot after the published one, then publishes it
+/// by advancing the sequence. A reader that preempts the writer reads the published slot,
+/// whole. A reader preempted by the writer may find its slot rewritten (by the second publish
+/// during its copy): it checks that the sequence did not move and otherwise copies again, at
+/// most `attempts` times (a bounded loop: read() then reports failure). The same check makes
+/// it safe for any number of publishes during a copy.
 template <class T>
 class Mailbox {
  public:
@@ -89,7 +91,7 @@ class PlantJob {
     const bool read = commanded.read(c);
     if (read && c.safe) {
       hold_safe();
-    } else if (read && c.apply_at == step_ && step_ > applied_at_) {
+    } else if (read && c.apply_at == step_) {
       torques_ = c.torques;
       applied_at_ = step_;
       safe_ = false;

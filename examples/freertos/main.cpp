@@ -15,6 +15,7 @@
 //   1 a check failed        2 deadline misses, after which the drives held the safe command
 //   3 fault (startup.cpp)   4 failed configASSERT   5 stack overflow
 #include "expected_rtos.hpp"
+#include "board.hpp"
 #include "flight_loop.hpp"
 #include "semihosting.hpp"
 
@@ -48,7 +49,6 @@ using Controller = ControllerJob<Scalar, joints>;
 
 // ---- time: the board's CMSDK APB timer 0, a 32-bit down-counter at 25 MHz (40 ns) ----------
 constexpr std::uint32_t timer_hz = 25000000u;
-volatile std::uint32_t& reg(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
 constexpr std::uint32_t timer_ctrl = 0x40000000u, timer_value = 0x40000004u, timer_reload = 0x40000008u;
 void start_timer() {
   reg(timer_ctrl) = 0;
@@ -129,11 +129,6 @@ struct Overload {
 };
 Overload overload;
 
-void burn(std::uint32_t instructions) {
-  std::uint32_t n = instructions / 2 + 1;
-  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
-}
-
 /// The number after `key` in text (0 when absent), and where it ends.
 std::uint32_t number_after(const char* text, const char* key, const char** end) {
   for (const char* p = text; *p; ++p) {
@@ -176,7 +171,7 @@ void read_arguments() {
 }
 
 // ---- the tasks --------------------------------------------------------------------------------
-void plant_main(void*) {
+void plant_task_main(void*) {
   TickType_t release = xTaskGetTickCount();
   for (;;) {
     xTaskDelayUntil(&release, plant_period_ms);
@@ -185,7 +180,8 @@ void plant_main(void*) {
     stats[plant_task].add(cpu_time(plant_task) - start);
     stats[plant_task].releases.fetch_add(1, std::memory_order_relaxed);
     const TickType_t end = xTaskGetTickCount();
-    if (end > release) {  // ended after its next release: skip to the next one still ahead
+    // (Tick arithmetic by differences: right across the tick counter's wrap.)
+    if (end != release) {  // ended after its next release: skip to the next one still ahead
       stats[plant_task].misses.fetch_add(1, std::memory_order_relaxed);
       stats[plant_task].skipped.fetch_add(end - release, std::memory_order_relaxed);
       release = end;
@@ -197,7 +193,7 @@ void plant_main(void*) {
   }
 }
 
-void controller_main_task(void*) {
+void controller_task_main(void*) {
   TickType_t release = xTaskGetTickCount();
   bool after_safe = false;
   for (;;) {
@@ -208,11 +204,11 @@ void controller_main_task(void*) {
     const std::uint64_t start = cpu_time(controller_task);
     const ControlResult result = controller->compute(*sensed, release);
     const std::uint32_t job = stats[controller_task].releases.load(std::memory_order_relaxed);
-    if (overload.every > 0 && job % overload.every == overload.every / 2) burn(overload.instructions);
+    if (overload.every > 0 && job % overload.every == overload.every / 2) spin(overload.instructions / 2 + 1);
     // Hand the torques over only before the deadline: checked and published with the tick
     // masked, so the plant's job at the deadline either sees them or the miss is counted.
     taskENTER_CRITICAL();
-    const bool on_time = xTaskGetTickCount() < release + control_period_ms;
+    const bool on_time = xTaskGetTickCount() - release < control_period_ms;
     if (on_time && result == ControlResult::ok) commanded->publish(controller->command());
     taskEXIT_CRITICAL();
     if (!on_time || result != ControlResult::ok) {
@@ -229,7 +225,7 @@ void controller_main_task(void*) {
     stats[controller_task].releases.fetch_add(1, std::memory_order_relaxed);
     if (!on_time) {  // resume at the next release still ahead, with a fresh sample
       const TickType_t end = xTaskGetTickCount();
-      const TickType_t next = (end / control_period_ms + 1) * control_period_ms;
+      const TickType_t next = release + ((end - release) / control_period_ms + 1) * control_period_ms;
       stats[controller_task].misses.fetch_add(1, std::memory_order_relaxed);
       stats[controller_task].skipped.fetch_add((next - release) / control_period_ms - 1, std::memory_order_relaxed);
       release = next - control_period_ms;
@@ -244,8 +240,7 @@ double instructions_per_count = 0;  // calibrated before the scheduler starts
 /// Instructions of 2n (a subs/bne loop), timed: the emulated (or real) instruction rate.
 void calibrate() {
   const std::uint32_t a = now();
-  int n = 100000;
-  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  spin(100000);
   const std::uint32_t b = now();
   instructions_per_count = 200000.0 / static_cast<double>(b - a);
 }
@@ -277,16 +272,8 @@ int report(std::uint64_t elapsed) {
   auto& c = controller->controller();
   c.sense(last.state);
   const auto got = outcome(last.state, c.end_effector(), c.max_path_error());
-  double worst = 0;
   int worst_index = 0;
-  for (int i = 0; i < got.size; ++i) {
-    double d = static_cast<double>(got.values[i]) - expected[i];
-    d = d < 0 ? -d : d;
-    if (!(d <= worst)) {  // NaN counts as worst
-      worst = d;
-      worst_index = i;
-    }
-  }
+  const double worst = largest_difference(got, expected, worst_index);
   const bool match = read && last.step == run_ms && plant_ok && worst <= tolerance;
   (t << "end-effector " << got.values[11] << " " << got.values[12] << " m, max path error " << got.values[14]
      << " m; largest difference from the host (double): " << worst << " (" << outcome_names[worst_index]
@@ -307,15 +294,16 @@ int report(std::uint64_t elapsed) {
        << 4u * (stack_words[i] - free_words) << " of " << 4u * stack_words[i] << " bytes (" << margin << " % free)")
         .print();
   }
-  // What the kernel and its interrupts took: all the time not spent in a task or idle. With it,
-  // the demand of one control period at worst (10 plant jobs and a control job): the slowest
-  // clock at which every deadline is met.
+  // The time outside every task's code, idle included: the scheduler between the trace hooks
+  // of a switch (the SysTick and PendSV time around it is charged to the task interrupted).
+  // With it, the demand of one control period at worst (10 plant jobs, a control job): the
+  // slowest clock at which every deadline is met.
   std::uint64_t in_tasks = clocks[idle_task].busy;
   for (int i = 0; i < task_count; ++i) in_tasks += clocks[i].busy;
   const double kernel_share = 1.0 - static_cast<double>(in_tasks) / static_cast<double>(elapsed);
   const double period_demand = (10.0 * stats[plant_task].worst + stats[controller_task].worst) * instructions_per_count +
                                kernel_share * (mips * 1e4);  // instructions per 10 ms
-  (t << "kernel and interrupts " << 100.0 * kernel_share << " % of the CPU; a control period needs "
+  (t << "scheduler " << 100.0 * kernel_share << " % of the CPU; a control period needs "
      << static_cast<long>(period_demand + 0.5) << " instructions at worst: every deadline met from "
      << period_demand / 1e4 << " MIPS").print();
   (t << "controller: safe commands " << safe_commands.load() << " (stale samples " << stale_samples.load()
@@ -327,15 +315,17 @@ int report(std::uint64_t elapsed) {
       stats[plant_task].misses.load() + stats[controller_task].misses.load() + plant->missed_commands();
   const std::uint32_t controller_trouble = stats[controller_task].misses.load() + stale_samples.load() +
                                            failed_steps.load() + plant->missed_commands();
-  // The overrun behaviour took effect: after trouble in the controller the plant's drives held
-  // zero torque (the safe command) for at least one step, and only then.
+  // The overrun behaviour took effect: after trouble in the controller (a late job, a stale
+  // sample, a failed step, a command missing at its step) the drives held zero torque for at
+  // least one step, and they never did without such trouble. Misses of the plant alone need
+  // no safe command: status 2 says the misses were seen and handled as documented.
   const bool safe_applied = (controller_trouble > 0) == (plant->safe_steps() > 0);
   int status = 1;
   const char* verdict = "FAIL";
   if (misses == 0 && safe_commands.load() == 0 && match && stacks_ok && tick_ok) {
     status = 0;
     verdict = "PASS";
-  } else if (misses > 0 && safe_applied && stacks_ok && tick_ok) {
+  } else if (misses > 0 && safe_applied && plant_ok && stacks_ok && tick_ok) {
     status = 2;
     verdict = "DEADLINE-MISSES";
   }
@@ -343,7 +333,7 @@ int report(std::uint64_t elapsed) {
   return status;
 }
 
-void monitor_main(void*) {
+void monitor_task_main(void*) {
   handles[idle_task] = xTaskGetIdleTaskHandle();  // (known once the scheduler runs; idle has not run yet)
   const std::uint32_t started = now();
   TickType_t release = xTaskGetTickCount();
@@ -353,13 +343,15 @@ void monitor_main(void*) {
     telemetry(release);
     stats[monitor_task].add(cpu_time(monitor_task) - start);
     stats[monitor_task].releases.fetch_add(1, std::memory_order_relaxed);
+    if (xTaskGetTickCount() - release >= 1000) stats[monitor_task].misses.fetch_add(1, std::memory_order_relaxed);
   }
-  // The plant and the controller stop after run_ms; wait (bounded) for a late one.
-  for (int i = 0; i < 1000 && !(plant_done && controller_done); ++i) vTaskDelay(10);
+  // The plant and the controller stop after run_ms of their own; a plant behind real time
+  // (every job overrunning by one tick takes 2 run_ms) is waited for, up to 2 run_ms more.
+  for (std::uint32_t i = 0; i < 2 * run_ms / 10 && !(plant_done && controller_done); ++i) vTaskDelay(10);
   const std::uint64_t elapsed = now() - started;
   if (!(plant_done && controller_done)) {
     Text t;
-    (t << "spart-freertos: the tasks did not finish 10 s after the end of the run").print();
+    (t << "spart-freertos: the tasks did not finish within 2 run lengths after the end of the run").print();
     (t << "spart-freertos: result FAIL (status 1)").print();
     spart::embedded::exit(1);
   }
@@ -391,7 +383,7 @@ void vApplicationStackOverflowHook(TaskHandle_t, char* name) {
   spart::embedded::exit(5);
 }
 
-int controller_main() {  // called by Reset_Handler (startup.cpp)
+int controller_main() {  // the image's entry, called by Reset_Handler (startup.cpp): starts the tasks
   start_timer();
   calibrate();
   read_arguments();
@@ -401,11 +393,11 @@ int controller_main() {  // called by Reset_Handler (startup.cpp)
   sensed = new (sensed_storage) Mailbox<Sample<Scalar, joints>>();
   commanded = new (commanded_storage) Mailbox<Command<Scalar, joints>>();
   plant->start(*sensed);
-  handles[plant_task] = xTaskCreateStatic(plant_main, "plant", stack_words[plant_task], nullptr, 3, plant_stack,
+  handles[plant_task] = xTaskCreateStatic(plant_task_main, "plant", stack_words[plant_task], nullptr, 3, plant_stack,
                                           &tcbs[plant_task]);
-  handles[controller_task] = xTaskCreateStatic(controller_main_task, "controller", stack_words[controller_task],
+  handles[controller_task] = xTaskCreateStatic(controller_task_main, "controller", stack_words[controller_task],
                                                nullptr, 2, controller_stack, &tcbs[controller_task]);
-  handles[monitor_task] = xTaskCreateStatic(monitor_main, "monitor", stack_words[monitor_task], nullptr, 1,
+  handles[monitor_task] = xTaskCreateStatic(monitor_task_main, "monitor", stack_words[monitor_task], nullptr, 1,
                                             monitor_stack, &tcbs[monitor_task]);
   vTaskStartScheduler();  // does not return
   return 1;

@@ -45,17 +45,20 @@
 #define configUSE_APPLICATION_TASK_TAG 0
 #define configUSE_POSIX_ERRNO 0
 
-/* Interrupt priorities, written for the part's real priority bits (3 here: the value must
- * also be right on a part with 3 bits, while QEMU's NVIC implements 8). The kernel's own
- * interrupts (SysTick, PendSV) at the lowest priority; interrupts at 5 << 5 or below may call
- * the FromISR API; the port checks both at start-up. */
+/* Interrupt priorities (NVIC numbers: larger is lower), written for the part's real priority
+ * bits: 3 here, so the values stay right on a part with 3 bits while QEMU's NVIC implements 8.
+ * Interrupts numbered 5 << 5 to 7 << 5 may call the FromISR API; the port asserts
+ * configMAX_SYSCALL_INTERRUPT_PRIORITY at start-up. The CM7/CM4F ports put SysTick and PendSV
+ * at the lowest priority themselves; configKERNEL_INTERRUPT_PRIORITY says the same for ports
+ * that read it. */
 #define configPRIO_BITS 3
 #define configKERNEL_INTERRUPT_PRIORITY (7 << (8 - configPRIO_BITS))
 #define configMAX_SYSCALL_INTERRUPT_PRIORITY (5 << (8 - configPRIO_BITS))
 #define configMAX_API_CALL_INTERRUPT_PRIORITY configMAX_SYSCALL_INTERRUPT_PRIORITY
 
 /* The vector table names the port's handlers directly (startup.cpp's weak SVC, PendSV and
- * SysTick entries, which these definitions replace); the port checks it at start-up. */
+ * SysTick entries, which these definitions replace); the port checks SVC and PendSV at
+ * start-up. */
 #define configCHECK_HANDLER_INSTALLATION 1
 #define vPortSVCHandler SVC_Handler
 #define xPortPendSVHandler PendSV_Handler
