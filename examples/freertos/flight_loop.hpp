@@ -58,7 +58,7 @@ struct Sample {
 /// Joint torques, as the controller publishes them.
 template <class Scalar, int N>
 struct Command {
-  std::uint32_t apply_at = 0;  ///< the plant step from which they apply
+  std::uint32_t apply_at = 0;  ///< the plant step at which they apply (the control job's deadline)
   VectorN<Scalar, N> torques = VectorN<Scalar, N>::Zero();
   bool safe = false;  ///< the safe command (zero torque) after an overrun or a failed step
 };
