@@ -14,7 +14,7 @@
 using Scalar = float;
 // The host's float loop differs from its double loop by host_float_error (about 1e-5); the
 // target's float rounds differently (fused multiply-adds): 2e-4 allows 10x with room (9.6e-6
-// measured with spart::sin_cos in the kinematics, 8.7e-6 before issue 8's hot-path changes).
+// measured).
 constexpr double tolerance = 2e-4;
 static_assert(10 * spart::embedded::host_float_error <= tolerance, "the float tolerance no longer allows 10x the host's");
 #else
