@@ -158,8 +158,7 @@ void read_arguments() {
   if (semihost(0x15, &block) != 0) return;
   const char* rest = line;
   overload.instructions = number_after(line, "overload=", &rest);
-  const char* after = rest;
-  if (*rest == '/') overload.every = number_after(rest, "/", &after);
+  if (*rest == '/') overload.every = number_after(rest, "/", &rest);
   if (overload.instructions > 0 && overload.every > 0) {
     Text t;
     (t << "spart-freertos: test of the overrun path: " << overload.instructions << " more instructions in every "
@@ -300,10 +299,10 @@ int report(std::uint64_t elapsed) {
   // slowest clock at which every deadline is met.
   std::uint64_t in_tasks = clocks[idle_task].busy;
   for (int i = 0; i < task_count; ++i) in_tasks += clocks[i].busy;
-  const double kernel_share = 1.0 - static_cast<double>(in_tasks) / static_cast<double>(elapsed);
+  const double scheduler_share = 1.0 - static_cast<double>(in_tasks) / static_cast<double>(elapsed);
   const double period_demand = (10.0 * stats[plant_task].worst + stats[controller_task].worst) * instructions_per_count +
-                               kernel_share * (mips * 1e4);  // instructions per 10 ms
-  (t << "scheduler " << 100.0 * kernel_share << " % of the CPU; a control period needs "
+                               scheduler_share * (mips * 1e4);  // instructions per 10 ms
+  (t << "scheduler " << 100.0 * scheduler_share << " % of the CPU; a control period needs "
      << static_cast<long>(period_demand + 0.5) << " instructions at worst: every deadline met from "
      << period_demand / 1e4 << " MIPS").print();
   (t << "controller: safe commands " << safe_commands.load() << " (stale samples " << stale_samples.load()
