@@ -48,3 +48,10 @@ spart_build() {
   cmake --preset "$preset" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
   cmake --build --preset "$preset" -j "$(nproc)" "${targets[@]}" || { echo "spart: build ($preset) failed" >&2; return 1; }
 }
+
+# Run CTest: spart_ctest NAME CTEST-ARGUMENTS... (NAME names the run). In the foreground here;
+# scripts/test replaces it to run the tests beside its next build.
+spart_ctest() {
+  shift
+  ctest "$@"
+}
