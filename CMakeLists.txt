@@ -34,6 +34,13 @@ add_library(spart_warnings INTERFACE)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(spart_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 endif()
+# Our own Eigen-heavy translation units take GCC 1.3-2.2 GB of heap, most of it template
+# instantiations; collecting garbage less often compiles them about 10 % faster for about 20 %
+# more memory (docs/testing.md). The code generated is the same.
+option(SPART_GCC_FEWER_COLLECTIONS "Compile spart's own targets with GCC's garbage collector run less often" ON)
+if(SPART_GCC_FEWER_COLLECTIONS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(spart_warnings INTERFACE --param=ggc-min-expand=400 --param=ggc-min-heapsize=1048576)
+endif()
 
 set(SPART_EXPORT_TARGETS spart)
 if(SPART_BUILD_TOOLS)
