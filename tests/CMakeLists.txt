@@ -43,8 +43,6 @@ if(SPART_TEST_FLOAT)
 endif()
 spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.cpp
   dynamics/singular_test.cpp dynamics/solve_6x6_test.cpp)
-spart_test_group(control control/controllers_test.cpp control/dynamic_controllers_test.cpp
-  simulation/rk4_test.cpp dynamics/conservation_test.cpp)
 spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp
   analysis/straight_path_test.cpp)
 add_executable(spart_tests ${spart_test_sources})
@@ -52,6 +50,19 @@ set_target_properties(spart_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUIL
 target_link_libraries(spart_tests PRIVATE spart_test_support GTest::gtest_main)
 target_include_directories(spart_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/bench/include)  # the bench's chains
 gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
+
+# The closed-loop tests (controllers against the plant, the integrator, momentum in free flight)
+# run thousands of plant steps each: their own executable, compiled at -O1 in Debug builds like
+# the plant loop's library (asserts and sanitizers stay on; at -O0 the Eigen code is some 20
+# times slower and these tests took 2 CPU-minutes of the sanitized run; docs/testing.md).
+set(spart_closed_loop_sources control/controllers_test.cpp control/dynamic_controllers_test.cpp
+  simulation/rk4_test.cpp dynamics/conservation_test.cpp)
+add_executable(spart_closed_loop_tests ${spart_closed_loop_sources})
+set_source_files_properties(${spart_closed_loop_sources} PROPERTIES UNITY_GROUP closed_loop)
+set_target_properties(spart_closed_loop_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
+target_link_libraries(spart_closed_loop_tests PRIVATE spart_test_support GTest::gtest_main)
+target_compile_options(spart_closed_loop_tests PRIVATE $<$<CONFIG:Debug>:-O1>)
+gtest_discover_tests(spart_closed_loop_tests DISCOVERY_TIMEOUT 60)
 
 # sin_cos in a -ffast-math build falls back to std::sin/std::cos (spart/trigonometry.hpp): its
 # own small executable, so that the flag reaches no other file.
