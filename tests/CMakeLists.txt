@@ -25,7 +25,7 @@ target_compile_definitions(spart_test_support PUBLIC
 # UNITY_BUILD, GROUP mode): files of one area instantiate the same algorithms for the same
 # model types, and compiling them once per group instead of once per file cuts the suite's
 # build time, which is most of CI's time (-DSPART_TEST_UNITY_BUILD=OFF compiles file by file).
-option(SPART_TEST_UNITY_BUILD "Compile the main test suite in unity groups" ON)
+option(SPART_TEST_UNITY_BUILD "Compile the test suites (spart_tests, spart_closed_loop_tests) in unity groups" ON)
 set(spart_test_sources)
 macro(spart_test_group name)
   set_source_files_properties(${ARGN} PROPERTIES UNITY_GROUP ${name})
@@ -54,7 +54,7 @@ gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 # The closed-loop tests (controllers against the plant, the integrator, momentum in free flight)
 # run thousands of plant steps each: their own executable, compiled at -O1 in Debug builds like
 # the plant loop's library (asserts and sanitizers stay on; at -O0 the Eigen code is some 20
-# times slower and these tests took 2 CPU-minutes of the sanitized run; docs/testing.md).
+# times slower and these tests took about 170 CPU-s of the sanitized run; docs/testing.md).
 set(spart_closed_loop_sources control/controllers_test.cpp control/dynamic_controllers_test.cpp
   simulation/rk4_test.cpp dynamics/conservation_test.cpp)
 add_executable(spart_closed_loop_tests ${spart_closed_loop_sources})

@@ -293,7 +293,7 @@ int run(const Options& options, const std::string& format) {
       }
   }
   if (cases.empty()) {
-    std::fprintf(stderr, "spart bench: no case matches --filter '%s' (names look like chain7/fd/double/fixed/spart)\n",
+    std::fprintf(stderr, "spart bench: no case matches --filter '%s' (names look like chain1/fd/double/fixed/spart)\n",
                  options.filter.c_str());
     return 2;
   }
