@@ -16,6 +16,7 @@
 #include "spart/dynamics/dynamics_data.hpp"
 #include "spart/dynamics/forward_dynamics.hpp"
 #include "spart/dynamics/generalized_inertia.hpp"
+#include "spart/dynamics/inverse_generalized_inertia.hpp"
 #include "spart/dynamics/inverse_dynamics.hpp"
 #include "spart/dynamics/momentum.hpp"
 #include "spart/dynamics/rigid_inertia.hpp"

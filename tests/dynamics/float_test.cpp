@@ -20,7 +20,7 @@ double condition_number(const Eigen::MatrixXd& H) {
 }
 
 struct FloatErrors {
-  double inertia = 0, convective = 0, inverse = 0, forward = 0, floating = 0, cond = 0;
+  double inertia = 0, convective = 0, inverse = 0, forward = 0, floating = 0, inverse_inertia = 0, cond = 0;
 };
 
 FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
@@ -28,6 +28,7 @@ FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
   const Outputs d = evaluate_dynamics(model, s);
   const Outputs f = evaluate_dynamics(model_f, s);
   EXPECT_EQ(f.mat.at("ok_FD")(0, 0), 1.0);
+  EXPECT_EQ(f.mat.at("ok_Hinv")(0, 0), 1.0);
   FloatErrors e;
   e.inertia = relative_error(f.mat.at("H"), d.mat.at("H"));
   e.convective = relative_error(f.mat.at("C"), d.mat.at("C"));
@@ -41,6 +42,7 @@ FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
   e.inverse = relative_error(tau_f, tau_d);
   e.forward = relative_error(fd_f, fd_d);
   e.floating = relative_error(fid_f, fid_d);
+  e.inverse_inertia = relative_error(f.mat.at("Hinv"), d.mat.at("Hinv"));
   e.cond = condition_number(d.mat.at("H"));
   return e;
 }
@@ -52,8 +54,8 @@ FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
 constexpr double kFloatRel = 3e-6;
 // Forward dynamics (and floating-base ID, which solves the 6x6 base block) also invert an
 // inertia; the worst-case bound cond(H) u is 1.6e-3 on kuka_iiwa (cond 2.8e4) and 9e-5 on the
-// spacecraft arm (cond 1.5e3), but the errors are far from it: measured worst 2.4e-6 (FD) and
-// 3.5e-6 (floating ID), both on the spacecraft arm. Asserted: 3e-5.
+// spacecraft arm (cond 1.5e3), but the errors are far from it: measured worst 2.4e-6 (FD),
+// 3.5e-6 (floating ID) and 7.7e-7 (H^-1), all on the spacecraft arm. Asserted: 3e-5.
 constexpr double kFloatSolveRel = 3e-5;
 
 void check(const Model<double, 7, 7>& model, const State& s, const std::string& where) {
@@ -63,8 +65,9 @@ void check(const Model<double, 7, 7>& model, const State& s, const std::string& 
   EXPECT_LT(e.inverse, kFloatRel) << where << " inverse dynamics";
   EXPECT_LT(e.forward, kFloatSolveRel) << where << " forward dynamics, cond(H) = " << e.cond;
   EXPECT_LT(e.floating, kFloatSolveRel) << where << " floating-base inverse dynamics";
-  std::printf("%-28s cond(H) %8.2e  H %8.1e  C %8.1e  ID %8.1e  FD %8.1e  FID %8.1e\n", where.c_str(), e.cond,
-              e.inertia, e.convective, e.inverse, e.forward, e.floating);
+  EXPECT_LT(e.inverse_inertia, kFloatSolveRel) << where << " H^-1";
+  std::printf("%-28s cond(H) %8.2e  H %8.1e  C %8.1e  ID %8.1e  FD %8.1e  FID %8.1e  Hinv %8.1e\n", where.c_str(), e.cond,
+              e.inertia, e.convective, e.inverse, e.forward, e.floating, e.inverse_inertia);
 }
 
 TEST(FloatDynamics, KukaIiwaAgreesWithDouble) {

@@ -3,9 +3,7 @@
 // H = N^T M N, C = N^T (M Ndot + Mdot N), Hdot = C + C^T, C u = ID(0), columns of H from ID,
 // FD = H^-1 (tau - C u + N^T w), FD(ID) = id for a flying and a floating base, momentum and
 // energy from H.
-#include "../support/motion.hpp"
-#include "../support/random_models.hpp"
-#include "../support/reference.hpp"
+#include "../support/dynamics_cases.hpp"
 
 #include <map>
 
@@ -13,33 +11,6 @@ namespace spart::test {
 namespace {
 
 using DynData = DynamicsData<double, Dynamic, Dynamic>;
-
-struct Case {
-  std::string label;
-  ModelXd model;
-  State state;
-};
-
-/// Random trees (every topology, two trials, a prismatic joint every third) and SPART's models.
-const std::vector<Case>& cases() {
-  static const std::vector<Case> all = [] {
-    std::vector<Case> v;
-    std::mt19937 rng(31);
-    for (const auto& t : topologies())
-      for (int trial = 0; trial < 2; ++trial) {
-        ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
-        State s = random_state(rng, m.num_coordinates(), m.num_links());
-        v.push_back({std::string(t.name) + " trial " + std::to_string(trial), std::move(m), std::move(s)});
-      }
-    for (const auto& name : reference_names()) {
-      ModelXd m = load_reference(name).robot.model;
-      State s = random_state(rng, m.num_coordinates(), m.num_links());
-      v.push_back({name, std::move(m), std::move(s)});
-    }
-    return v;
-  }();
-  return all;
-}
 
 Eigen::VectorXd stack2(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   Eigen::VectorXd out(a.size() + b.size());
@@ -51,12 +22,6 @@ Eigen::VectorXd wrench_stack(const State& s) {
   return stack2(s.wF0, Eigen::Map<const Eigen::VectorXd>(s.wFm.data(), s.wFm.size()));
 }
 
-Eigen::MatrixXd recursive_H(const ModelXd& model, const Data& kin) {
-  DynData dyn(model);
-  Eigen::MatrixXd H;
-  generalized_inertia(model, kin, dyn, H);
-  return H;
-}
 Eigen::MatrixXd recursive_C(const ModelXd& model, const Data& kin) {
   DynData dyn(model);
   Eigen::MatrixXd C;
@@ -96,7 +61,7 @@ constexpr double kH = 1e-5;
 constexpr double kFdRel = 1e-8;
 
 TEST(DynamicsRoutes, RecursiveInertiaEqualsNtMN) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     Eigen::MatrixXd Nm;
@@ -194,7 +159,7 @@ TEST(DynamicsRoutes, FixedSizeInertiaEqualsRuntimeSized) {
 }
 
 TEST(DynamicsRoutes, RecursiveConvectiveEqualsNtOfMNdotPlusMdotN) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     Eigen::MatrixXd Nm, Nd;
@@ -207,7 +172,7 @@ TEST(DynamicsRoutes, RecursiveConvectiveEqualsNtOfMNdotPlusMdotN) {
 }
 
 TEST(DynamicsRoutes, InertiaRateEqualsCPlusCTranspose) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     Data plus(c.model), minus(c.model);
@@ -220,7 +185,7 @@ TEST(DynamicsRoutes, InertiaRateEqualsCPlusCTranspose) {
 }
 
 TEST(DynamicsRoutes, ConvectiveTimesRatesEqualsInverseDynamicsAtRest) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6 + c.model.num_coordinates());
@@ -231,7 +196,7 @@ TEST(DynamicsRoutes, ConvectiveTimesRatesEqualsInverseDynamicsAtRest) {
 }
 
 TEST(DynamicsRoutes, InertiaColumnsFromInverseDynamics) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     const int n = 6 + c.model.num_coordinates();
@@ -246,7 +211,7 @@ TEST(DynamicsRoutes, InertiaColumnsFromInverseDynamics) {
 }
 
 TEST(DynamicsRoutes, ForwardDynamicsSolvesTheEquationOfMotion) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     Data kin = m.now();
     Eigen::MatrixXd Nm, Nd;
@@ -274,7 +239,7 @@ TEST(DynamicsRoutes, ForwardDynamicsSolvesTheEquationOfMotion) {
 }
 
 TEST(DynamicsRoutes, ForwardAfterInverseIsIdentityFlyingBase) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     Data kin = m.now();
     const Eigen::VectorXd tau = inverse(c.model, kin, m.qddot(), c.state.wF0, c.state.wFm);
@@ -288,7 +253,7 @@ TEST(DynamicsRoutes, ForwardAfterInverseIsIdentityFlyingBase) {
 }
 
 TEST(DynamicsRoutes, FloatingBaseInverseDynamics) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     Data kin = m.now();
     DynData dyn(c.model);
@@ -315,7 +280,7 @@ TEST(DynamicsRoutes, FloatingBaseInverseDynamics) {
 }
 
 TEST(DynamicsRoutes, MomentumAndEnergyFromInertia) {
-  for (const Case& c : cases()) {
+  for (const DynamicsCase& c : dynamics_cases()) {
     const Motion m{c.model, c.state};
     const Data kin = m.now();
     const Eigen::MatrixXd H = recursive_H(c.model, kin);

@@ -1,6 +1,6 @@
 // Dynamics against SPART's own numbers (tests/data/spart_reference): every state of every
-// file, composite inertias, H and C blocks, flying- and floating-base inverse dynamics and
-// forward dynamics, for the runtime-sized and the fixed-size model.
+// file, composite inertias, H and C blocks, flying- and floating-base inverse dynamics,
+// forward dynamics and H^-1 (against SPART's H), for the runtime-sized and the fixed-size model.
 #include "../support/evaluate.hpp"
 #include "../support/reference.hpp"
 
@@ -12,6 +12,9 @@ namespace {
 // operations). Measured worst case over all files and states: 2.5e-14 relative (forward
 // dynamics; cond(H) is 2.7e4 on kuka_iiwa's states). At 1e-15 the test fails, so it can.
 constexpr double kRel = 1e-9;
+// H^-1 times SPART's H (printed to 17 digits) is 1 to within cond(H) eps: cond(H) is 2.8e4 on
+// kuka_iiwa's states; measured worst 1.3e-13 of the identity. 1e-11 leaves a factor 80.
+constexpr double kInverseAbs = 1e-11;
 
 const char* const kMatrixOutputs[] = {"M0_tilde", "H0",      "H0m",      "Hm",        "C0",       "C0m",
                                       "Cm0",      "Cm",      "tau0_ID",  "taum_ID",   "taum_FID", "u0dot_FID",
@@ -38,6 +41,12 @@ void check_file(const ReferenceFile& f, const Model& model, const std::string& l
     EXPECT_EQ(o.mat.at("ok_FD")(0, 0), 1.0) << where;
     EXPECT_EQ(o.mat.at("ok_FID")(0, 0), 1.0) << where;
     EXPECT_EQ(o.mat.at("ok_FDchol")(0, 0), 1.0) << where;
+    // H^-1 (an articulated-body recursion, no H formed) inverts SPART's H
+    const Eigen::Index n = o.mat.at("Hinv").rows();
+    Eigen::MatrixXd H(n, n);
+    H << matrix(expected["H0"]), matrix(expected["H0m"]), matrix(expected["H0m"]).transpose(), matrix(expected["Hm"]);
+    EXPECT_LT((o.mat.at("Hinv") * H - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), kInverseAbs) << where;
+    EXPECT_EQ(o.mat.at("ok_Hinv")(0, 0), 1.0) << where;
   }
 }
 

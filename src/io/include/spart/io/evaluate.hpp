@@ -93,7 +93,8 @@ Outputs evaluate_kinematics(const Model& model, const Inputs& s) {
 /// Every dynamic quantity of one state in SPART's layout: M0_tilde, Mm_tilde (stack), H0, H0m,
 /// Hm, C0, C0m, Cm0, Cm, tau0_ID, taum_ID (for u0dot, umdot), taum_FID, u0dot_FID (for umdot),
 /// u0dot_FD, umdot_FD (for tau0, taum), plus H, C and u0dot/umdot of the Cholesky route
-/// (u0dot_FDchol, umdot_FDchol) and the success flags (ok_FD, ok_FID, ok_FDchol as 1x1).
+/// (u0dot_FDchol, umdot_FDchol), H^-1 by inverse_generalized_inertia (Hinv) and the success flags
+/// (ok_FD, ok_FID, ok_FDchol, ok_Hinv as 1x1).
 template <class Model>
 Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   using Scalar = typename Model::Scalar;
@@ -141,6 +142,10 @@ Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   put("u0dot_FD", u0dot_fd); put("umdot_FD", umdot_fd);
   const bool ok_chol = forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_chol, umdot_chol);
   put("u0dot_FDchol", u0dot_chol); put("umdot_FDchol", umdot_chol);
+  JointSpaceMatrix<Scalar, N> Hinv = JointSpaceMatrix<Scalar, N>::Constant(6 + nq, 6 + nq, nan);
+  const bool ok_hinv = inverse_generalized_inertia(model, kin, dyn, Hinv);
+  put("Hinv", Hinv);
+  m["ok_Hinv"] = Eigen::MatrixXd::Constant(1, 1, ok_hinv ? 1.0 : 0.0);
   m["ok_FD"] = Eigen::MatrixXd::Constant(1, 1, ok_fd ? 1.0 : 0.0);
   m["ok_FID"] = Eigen::MatrixXd::Constant(1, 1, ok_fid ? 1.0 : 0.0);
   m["ok_FDchol"] = Eigen::MatrixXd::Constant(1, 1, ok_chol ? 1.0 : 0.0);
