@@ -97,6 +97,23 @@ TEST(SpartEval, WhatSelectsAndMissingInputsAreZero) {
   EXPECT_EQ(matrix(out["H0"]).rows(), 6);
 }
 
+TEST(SpartEval, HinvInvertsH) {
+  // Hinv is not in SPART's files: checked against the H that spart eval prints beside it (the
+  // printed digits round-trip the doubles). Hinv H - 1 is round-off, cond(H) eps, far below
+  // 1e-11 on this arm (the library's tests measure it: tests/dynamics/inverse_inertia_test.cpp);
+  // a wrong key or layout is off by O(1).
+  const std::string state = write_temp("hinv.json", R"({"qm": [0.1, -0.4, 0.3], "u0": [0.1, 0, 0, 0, 0, 0]})");
+  const ProgramRun r = spart("eval '" + reference_file("SC_3DoF") + "' --state '" + state + "' --what Hinv,H0,H0m,Hm");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  const Eigen::MatrixXd Hinv = matrix(out["Hinv"]);
+  ASSERT_EQ(Hinv.rows(), 9);
+  ASSERT_EQ(Hinv.cols(), 9);
+  Eigen::MatrixXd H(9, 9);
+  H << matrix(out["H0"]), matrix(out["H0m"]), matrix(out["H0m"]).transpose(), matrix(out["Hm"]);
+  EXPECT_LT((Hinv * H - Eigen::MatrixXd::Identity(9, 9)).cwiseAbs().maxCoeff(), 1e-11);
+}
+
 TEST(SpartEval, BadStatesAreRefusedNamingTheInput) {
   const std::string model = reference_file("SC_3DoF");  // 3 coordinates, 5 links
   const std::pair<const char*, const char*> cases[] = {
