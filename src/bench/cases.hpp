@@ -31,7 +31,7 @@ struct Workbench {
   VectorM qm, um, umdot, taum, taum_out, umdot_out;
   Vector6<Scalar> u0, u0dot, tau0, tau0_out, u0dot_out, wF0;
   Wrenches wFm;
-  MatrixU H, C;
+  MatrixU H, C, Hinv;
   Matrix6<Scalar> J0;
   Matrix6N<Scalar, N> Jm;
   int tip_body;
@@ -58,6 +58,7 @@ struct Workbench {
     umdot_out.setZero(nq);
     H.setZero(6 + nq, 6 + nq);
     C.setZero(6 + nq, 6 + nq);
+    Hinv.setZero(6 + nq, 6 + nq);
     Jm.setZero(6, nq);
     tip_body = nl;
     tip_offset = s.tip_offset.cast<Scalar>();
@@ -84,6 +85,11 @@ struct Workbench {
     forward_kinematics(model, kin, R0, r0, qm);
     link_inertias(model, kin);
     generalized_inertia(model, kin, dyn, H);
+  }
+  bool inverse_inertia() noexcept {
+    forward_kinematics(model, kin, R0, r0, qm);
+    link_inertias(model, kin);
+    return inverse_generalized_inertia(model, kin, dyn, Hinv);
   }
   void convective() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
@@ -123,7 +129,7 @@ Case::Body timed(std::shared_ptr<W> w, Call call, Out W::*... out) {
   };
 }
 
-/// The nine algorithms of `spart bench` on one model (names: docs/performance.md).
+/// The ten algorithms of `spart bench` on one model (names: docs/performance.md).
 template <class Scalar, int N, int NB>
 void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scalar, N, NB>& model, const State& state) {
   using W = Workbench<Scalar, N, NB>;
@@ -146,6 +152,7 @@ void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scala
   add("id", timed(w, [](W& b) { b.flying_inverse_dynamics(); }, &W::taum_out, &W::tau0_out));
   add("id_floating", timed(w, [](W& b) { benchmark::DoNotOptimize(b.floating_inverse()); }, &W::taum_out));
   add("fd", timed(w, [](W& b) { benchmark::DoNotOptimize(b.recursive_forward_dynamics()); }, &W::umdot_out));
+  add("inverse_inertia", timed(w, [](W& b) { benchmark::DoNotOptimize(b.inverse_inertia()); }, &W::Hinv));
   add("fd_hsolve", timed(w, [](W& b) { benchmark::DoNotOptimize(b.dense_forward_dynamics()); }, &W::umdot_out));
 }
 

@@ -34,6 +34,7 @@ const char* pinocchio_counterpart(const std::string& algo) {
   if (algo == "C") return "computeCoriolisMatrix";
   if (algo == "id") return "rnea";
   if (algo == "fd") return "aba";
+  if (algo == "inverse_inertia") return "computeMinverse";
   return "";
 }
 bool pinocchio_available() { return true; }
@@ -199,6 +200,14 @@ void check_agreement(const ModelXd& m, const Converted& c, const State& s, const
   Eigen::VectorXd a = T * udot;
   a.head<3>() -= p.v.segment<3>(3).cross(p.v.head<3>());
   report("forward dynamics", relative_difference(Eigen::VectorXd(data.ddq), a));
+  // H^-1 = T^-1 M^-1 T^-T (Pinocchio fills the upper triangle of Minv)
+  update_kinematics(m, kin, s.R0, s.r0, s.qm, s.u0, s.um);
+  Eigen::MatrixXd Hinv(6 + nq, 6 + nq);
+  inverse_generalized_inertia(m, kin, dyn, Hinv);
+  pin::computeMinverse(c.model, data, p.q);
+  Eigen::MatrixXd Minv = data.Minv;
+  Minv.triangularView<Eigen::StrictlyLower>() = Minv.transpose();
+  report("H^-1", relative_difference(T * Hinv * T.transpose(), Minv));
   // end-effector (last body's CoM) velocity through each library's Jacobian
   const auto last = static_cast<std::size_t>(nl);
   Matrix6<double> J0;
@@ -270,6 +279,7 @@ void add_scalar(std::vector<Case>& cases, const CaseInfo& info, const Converted&
   add("C", [](B& b) { benchmark::DoNotOptimize(pin::computeCoriolisMatrix(b.model, b.data, b.q, b.v).data()); });
   add("id", [](B& b) { benchmark::DoNotOptimize(pin::rnea(b.model, b.data, b.q, b.v, b.a).data()); });
   add("fd", [](B& b) { benchmark::DoNotOptimize(pin::aba(b.model, b.data, b.q, b.v, b.tau).data()); });
+  add("inverse_inertia", [](B& b) { benchmark::DoNotOptimize(pin::computeMinverse(b.model, b.data, b.q).data()); });
 }
 
 }  // namespace
