@@ -30,12 +30,17 @@ struct Worst {
   long double sin_at = 0, cos_at = 0;
 };
 
+/// sin and cos of x in long double: computed once per angle and shared by both routes (under
+/// emulation, e.g. qemu-aarch64 with its 113-bit long double, they are most of the test's time).
+struct Exact {
+  long double sin, cos;
+};
+
 template <class T>
-void check(T x, T s, T c, Worst& w) {
-  const auto lx = static_cast<long double>(x);
-  const double es = ulps(s, std::sin(lx)), ec = ulps(c, std::cos(lx));
-  if (!(es <= w.sin)) w.sin = es, w.sin_at = lx;  // NaN is kept as the worst
-  if (!(ec <= w.cos)) w.cos = ec, w.cos_at = lx;
+void check(T x, T s, T c, const Exact& exact, Worst& w) {
+  const double es = ulps(s, exact.sin), ec = ulps(c, exact.cos);
+  if (!(es <= w.sin)) w.sin = es, w.sin_at = static_cast<long double>(x);  // NaN is kept as the worst
+  if (!(ec <= w.cos)) w.cos = ec, w.cos_at = static_cast<long double>(x);
 }
 
 // Worst errors this test measures: 1.11 ulp with FMA contraction (-march=native), 1.26 without
@@ -64,17 +69,21 @@ void check_range(T max_angle) {
   }
   for (const T x : {max_angle, -max_angle, std::nextafter(max_angle, T(0)), T(0.785398), T(-0.785398)}) xs.push_back(x);
   // one angle at a time, and all of them at once (sin_cos_each: groups of four)
+  std::vector<Exact> exact;
+  exact.reserve(xs.size());
+  for (const T x : xs) exact.push_back({std::sin(static_cast<long double>(x)), std::cos(static_cast<long double>(x))});
   Worst w, w_each;
-  for (const T x : xs) {
+  for (std::size_t i = 0; i < xs.size(); ++i) {
     T s, c;
-    sin_cos(x, s, c);
-    check(x, s, c, w);
+    sin_cos(xs[i], s, c);
+    check(xs[i], s, c, exact[i], w);
   }
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   const Eigen::Map<const Vector> all(xs.data(), static_cast<Eigen::Index>(xs.size()));
   Vector s_each = Vector::Zero(all.size()), c_each = Vector::Zero(all.size());
   sin_cos_each(all, s_each, c_each);
-  for (Eigen::Index i = 0; i < all.size(); ++i) check(all(i), s_each(i), c_each(i), w_each);
+  for (Eigen::Index i = 0; i < all.size(); ++i)
+    check(all(i), s_each(i), c_each(i), exact[static_cast<std::size_t>(i)], w_each);
   EXPECT_LE(w.sin, kMaxUlps) << "sin at " << static_cast<double>(w.sin_at);
   EXPECT_LE(w.cos, kMaxUlps) << "cos at " << static_cast<double>(w.cos_at);
   EXPECT_LE(w_each.sin, kMaxUlps) << "sin_cos_each: sin at " << static_cast<double>(w_each.sin_at);
