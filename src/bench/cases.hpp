@@ -26,6 +26,7 @@ struct Workbench {
   KinematicsData<Scalar, N, NB> kin;
   DynamicsData<Scalar, N, NB> dyn;
   DenseDynamicsData<Scalar, N> dense;
+  InverseInertiaData<Scalar, N, NB> inverse_work;
   Matrix3<Scalar> R0;
   Vector3<Scalar> r0;
   VectorM qm, um, umdot, taum, taum_out, umdot_out;
@@ -40,7 +41,8 @@ struct Workbench {
   Workbench(const ModelT& m, const State& s)
       : model(m), kin(make(m, static_cast<KinematicsData<Scalar, N, NB>*>(nullptr))),
         dyn(make(m, static_cast<DynamicsData<Scalar, N, NB>*>(nullptr))),
-        dense(make(m, static_cast<DenseDynamicsData<Scalar, N>*>(nullptr))) {
+        dense(make(m, static_cast<DenseDynamicsData<Scalar, N>*>(nullptr))),
+        inverse_work(make(m, static_cast<InverseInertiaData<Scalar, N, NB>*>(nullptr))) {
     const int nq = m.num_coordinates(), nl = m.num_links();
     const auto cast = [](const Eigen::VectorXd& v) { return VectorM(v.cast<Scalar>()); };
     R0 = s.R0.cast<Scalar>();
@@ -89,7 +91,7 @@ struct Workbench {
   bool inverse_inertia() noexcept {
     forward_kinematics(model, kin, R0, r0, qm);
     link_inertias(model, kin);
-    return inverse_generalized_inertia(model, kin, dyn, Hinv);
+    return inverse_generalized_inertia(model, kin, dyn, inverse_work, Hinv);
   }
   void convective() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);

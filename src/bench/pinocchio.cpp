@@ -203,7 +203,8 @@ void check_agreement(const ModelXd& m, const Converted& c, const State& s, const
   // H^-1 = T^-1 M^-1 T^-T (Pinocchio fills the upper triangle of Minv)
   update_kinematics(m, kin, s.R0, s.r0, s.qm, s.u0, s.um);
   Eigen::MatrixXd Hinv(6 + nq, 6 + nq);
-  inverse_generalized_inertia(m, kin, dyn, Hinv);
+  InverseInertiaData<double, Dynamic> inverse_work(m);
+  inverse_generalized_inertia(m, kin, dyn, inverse_work, Hinv);
   pin::computeMinverse(c.model, data, p.q);
   Eigen::MatrixXd Minv = data.Minv;
   Minv.triangularView<Eigen::StrictlyLower>() = Minv.transpose();

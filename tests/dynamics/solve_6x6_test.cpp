@@ -1,5 +1,6 @@
-// The base's 6x6 solve (forward dynamics, floating-base inverse dynamics): against Eigen's LLT
-// on random symmetric positive definite matrices of spread conditioning, and its refusals.
+// The base's 6x6 solve (forward dynamics, floating-base inverse dynamics) and inverse (H^-1):
+// against Eigen's LLT on random symmetric positive definite matrices of spread conditioning,
+// and their refusals.
 #include "spart/dynamics/solve_6x6.hpp"
 
 #include <Eigen/Cholesky>
@@ -72,6 +73,28 @@ TEST(Solve6x6, RefusesWhatIsNotPositiveDefinite) {
   A = Matrix6<double>::Identity() * 3.0;
   EXPECT_TRUE(detail::solve_positive_definite_6x6(A, b, x));
   EXPECT_EQ(x, (b / 3.0).eval());
+}
+
+TEST(Solve6x6, InverseAgreesWithEigensCholesky) {
+  // The inverse from one L D L^T, against LLT's solve of the identity: the same eps * cond(A)
+  // relative bound as the solve (10 * eps * cond), and exactly symmetric. A wrong entry of L^-1
+  // or a missing pivot is off by O(1).
+  std::mt19937 rng(7);
+  for (double condition : {1.0, 1e2, 1e4, 1e6}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Matrix6<double> A = random_positive_definite(rng, condition);
+      Matrix6<double> W;
+      ASSERT_TRUE(detail::invert_positive_definite_6x6(A, W));
+      const Matrix6<double> expected = A.llt().solve(Matrix6<double>::Identity());
+      EXPECT_LE((W - expected).norm(), 10 * 2.2e-16 * condition * expected.norm()) << "cond " << condition;
+      EXPECT_TRUE(W == W.transpose());
+    }
+  }
+  Matrix6<double> A = Matrix6<double>::Identity(), W;
+  A(4, 4) = 0.0;
+  EXPECT_FALSE(detail::invert_positive_definite_6x6(A, W));
+  A(4, 4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(detail::invert_positive_definite_6x6(A, W));
 }
 
 }  // namespace

@@ -130,6 +130,7 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   spart::KinematicsData<Scalar, N, NB> kin(model);
   spart::DynamicsData<Scalar, N, NB> dyn(model);
   spart::DenseDynamicsData<Scalar, N> dense(model);
+  spart::InverseInertiaData<Scalar, N, NB> inverse_inertia_work(model);
   const int nq = model.num_coordinates(), nl = model.num_links();
   spart::Matrix6<Scalar> H0, C0;
   Eigen::Matrix<Scalar, 6, N> H0m(6, nq), C0m(6, nq);
@@ -183,7 +184,7 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   bool ok = spart::floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, u0dot, taum);
   ok = spart::forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
   ok = spart::forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
-  ok = spart::inverse_generalized_inertia(model, kin, dyn, Hinv) && ok;
+  ok = spart::inverse_generalized_inertia(model, kin, dyn, inverse_inertia_work, Hinv) && ok;
   // controllers, configured before the guard
   const int nb = model.num_bodies() - 1;
   spart::Vector6<Scalar> twist = spart::Vector6<Scalar>::Constant(Scalar(0.01)), zero6 = spart::Vector6<Scalar>::Zero();

@@ -143,7 +143,8 @@ Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   const bool ok_chol = forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_chol, umdot_chol);
   put("u0dot_FDchol", u0dot_chol); put("umdot_FDchol", umdot_chol);
   JointSpaceMatrix<Scalar, N> Hinv = JointSpaceMatrix<Scalar, N>::Constant(6 + nq, 6 + nq, nan);
-  const bool ok_hinv = inverse_generalized_inertia(model, kin, dyn, Hinv);
+  InverseInertiaData<Scalar, N, NB> inverse_work(model);
+  const bool ok_hinv = inverse_generalized_inertia(model, kin, dyn, inverse_work, Hinv);
   put("Hinv", Hinv);
   m["ok_Hinv"] = Eigen::MatrixXd::Constant(1, 1, ok_hinv ? 1.0 : 0.0);
   m["ok_FD"] = Eigen::MatrixXd::Constant(1, 1, ok_fd ? 1.0 : 0.0);
