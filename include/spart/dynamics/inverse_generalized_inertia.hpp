@@ -189,8 +189,8 @@ bool inverse_generalized_inertia(const Model<Scalar, N, NB>& model, const Kinema
       const auto k = static_cast<std::size_t>(i);
       const Body<Scalar>& b = model.bodies()[k];
       if (b.coordinate >= 0) next = b.coordinate;
-      const int first = 6 + next, count = nu - first;
-      if (count == 0) continue;
+      const int first = 6 + next;
+      if (first == nu) continue;  // no coordinate in the subtree
       auto& F = work.columns[k];
       auto& Fp = work.columns[static_cast<std::size_t>(b.parent)];
       const Vector3<Scalar> to_child = kin.r[k] - kin.r[static_cast<std::size_t>(b.parent)];
@@ -229,9 +229,9 @@ bool inverse_generalized_inertia(const Model<Scalar, N, NB>& model, const Kinema
     for (int i = 1; i < nb; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const Body<Scalar>& b = model.bodies()[k];
-      const int first = 6 + next, count = nu - first;
+      const int first = 6 + next;
       if (b.coordinate >= 0) ++next;
-      if (count == 0) continue;
+      if (first == nu) continue;
       auto& A = work.columns[k];
       const auto& Ap = work.columns[static_cast<std::size_t>(b.parent)];
       const Vector3<Scalar> to_child = kin.r[k] - kin.r[static_cast<std::size_t>(b.parent)];
