@@ -54,6 +54,12 @@ int main() {
   if (!spart::floating_inverse_dynamics(arm.model, d, dyn, umdot, spart::Vector6<double>::Zero(), no_wrench,
                                         u0dot_fid, taum_fid))
     return 8;
+  // H^-1 (no H formed) against the H above: round-off only (cond(H) of this arm is small)
+  spart::InverseInertiaData<double, 4> inverse_work(arm.model);
+  Eigen::Matrix<double, 10, 10> Hinv;
+  if (!spart::inverse_generalized_inertia(arm.model, d, dyn, inverse_work, Hinv) ||
+      (Hinv * H - Eigen::Matrix<double, 10, 10>::Identity()).cwiseAbs().maxCoeff() > 1e-10)
+    return 19;
   const double energy = spart::kinetic_energy(arm.model, d);
   if (!(energy > 0) || !spart::linear_momentum(arm.model, d).allFinite() ||
       !spart::angular_momentum(arm.model, d, spart::center_of_mass(arm.model, d)).allFinite())
