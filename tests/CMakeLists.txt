@@ -42,7 +42,8 @@ if(SPART_TEST_FLOAT)
   spart_test_group(float kinematics/float_test.cpp dynamics/float_test.cpp)
 endif()
 spart_test_group(dynamics dynamics/reference_test.cpp dynamics/independent_test.cpp
-  dynamics/singular_test.cpp dynamics/solve_6x6_test.cpp dynamics/inverse_inertia_test.cpp)
+  dynamics/singular_test.cpp dynamics/solve_6x6_test.cpp dynamics/inverse_inertia_test.cpp
+  dynamics/derivatives_test.cpp)
 spart_test_group(analysis analysis/manipulability_test.cpp analysis/workspace_test.cpp
   analysis/straight_path_test.cpp)
 add_executable(spart_tests ${spart_test_sources})

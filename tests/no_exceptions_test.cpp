@@ -60,6 +60,16 @@ int main() {
   if (!spart::inverse_generalized_inertia(arm.model, d, dyn, inverse_work, Hinv) ||
       (Hinv * H - Eigen::Matrix<double, 10, 10>::Identity()).cwiseAbs().maxCoeff() > 1e-10)
     return 19;
+  // the derivatives: dtau/dudot is H, and dudot/dtau its inverse
+  spart::DerivativesData<double, 4> derivatives_work(arm.model);
+  Eigen::Matrix<double, 10, 10> dq, du, dudot_dtau;
+  spart::inverse_dynamics_derivatives(arm.model, d, dyn, derivatives_work, u0dot, umdot, spart::Vector6<double>::Zero(),
+                                      no_wrench, dq, du, dudot_dtau);
+  if ((dudot_dtau - H).cwiseAbs().maxCoeff() > 1e-12 || !dq.allFinite() || !du.allFinite()) return 20;
+  if (!spart::forward_dynamics_derivatives(arm.model, d, dyn, derivatives_work, tau0, taum, spart::Vector6<double>::Zero(),
+                                           no_wrench, dq, du, dudot_dtau) ||
+      (dudot_dtau * H - Eigen::Matrix<double, 10, 10>::Identity()).cwiseAbs().maxCoeff() > 1e-10)
+    return 21;
   const double energy = spart::kinetic_energy(arm.model, d);
   if (!(energy > 0) || !spart::linear_momentum(arm.model, d).allFinite() ||
       !spart::angular_momentum(arm.model, d, spart::center_of_mass(arm.model, d)).allFinite())

@@ -60,6 +60,14 @@ Eigen::Matrix<Scalar, N, 1> default_vector(Scalar value) {
   else return Eigen::Matrix<Scalar, N, 1>::Constant(value);
 }
 
+/// Whether x is finite, for any scalar type Eigen accepts (as Eigen's allFinite: x - x is 0
+/// for a finite x and NaN otherwise; std::isfinite takes built-in types only).
+template <class Scalar>
+SPART_ALWAYS_INLINE bool is_finite(const Scalar& x) noexcept {
+  const Scalar d = x - x;
+  return d == d;
+}
+
 template <class T, int Size>
 void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));

@@ -131,12 +131,14 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   spart::DynamicsData<Scalar, N, NB> dyn(model);
   spart::DenseDynamicsData<Scalar, N> dense(model);
   spart::InverseInertiaData<Scalar, N, NB> inverse_inertia_work(model);
+  spart::DerivativesData<Scalar, N, NB> derivatives_work(model);
   const int nq = model.num_coordinates(), nl = model.num_links();
   spart::Matrix6<Scalar> H0, C0;
   Eigen::Matrix<Scalar, 6, N> H0m(6, nq), C0m(6, nq);
   Eigen::Matrix<Scalar, N, 6> Cm0(nq, 6);
   Eigen::Matrix<Scalar, N, N> Hm(nq, nq), Cm(nq, nq);
-  spart::JointSpaceMatrix<Scalar, N> H(6 + nq, 6 + nq), C(6 + nq, 6 + nq), Hinv(6 + nq, 6 + nq);
+  spart::JointSpaceMatrix<Scalar, N> H(6 + nq, 6 + nq), C(6 + nq, 6 + nq), Hinv(6 + nq, 6 + nq),
+      dq(6 + nq, 6 + nq), du(6 + nq, 6 + nq), dudot(6 + nq, 6 + nq);
   spart::Vector6<Scalar> tau0, u0dot;
   spart::VectorN<Scalar, N> taum(nq), umdot_out(nq);
   Eigen::Matrix<Scalar, 6, NB> wFm = Eigen::Matrix<Scalar, 6, NB>::Constant(6, nl, Scalar(0.1));
@@ -185,6 +187,8 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = spart::forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
   ok = spart::forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
   ok = spart::inverse_generalized_inertia(model, kin, dyn, inverse_inertia_work, Hinv) && ok;
+  spart::inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, dq, du, dudot);
+  ok = spart::forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, dq, du, Hinv) && ok;
   // controllers, configured before the guard
   const int nb = model.num_bodies() - 1;
   spart::Vector6<Scalar> twist = spart::Vector6<Scalar>::Constant(Scalar(0.01)), zero6 = spart::Vector6<Scalar>::Zero();

@@ -121,7 +121,7 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
       const int c = b.coordinate;
       const Scalar qdd = (dyn.articulated_force[k] - dyn.articulated_motion[k].dot(a)) / dyn.pivot[k];
       umdot(c) = qdd;
-      ok = ok && Eigen::numext::isfinite(qdd);
+      ok = ok && detail::is_finite(qdd);
       a += dyn.motion[k] * qdd;
     }
     kin.twist_rate[k] = a;

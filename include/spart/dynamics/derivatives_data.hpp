@@ -1,0 +1,80 @@
+// spart/dynamics/derivatives_data.hpp - the workspace of the dynamics' derivatives: per-body
+// quantities in one fixed frame (inertial axes, reference point at the base's centre of mass),
+// the H^-1 workspace, and the inverse-dynamics derivatives that forward dynamics' derivatives
+// are formed from. Built once (allocates only for a Dynamic model); the algorithms never resize it.
+#pragma once
+
+#include "spart/dynamics/dynamics_data.hpp"
+#include "spart/dynamics/inverse_generalized_inertia.hpp"
+
+namespace spart {
+
+template <class Scalar, int N, int NB = N>
+struct DerivativesData {
+  static constexpr int NBodies = add_size(NB, 1);
+  /// Spatial twist and its rate at the reference point o (the base CoM): [omega; velocity of the
+  /// body point at o], [omega_dot; its rate] (inertial frame).
+  Array<Vector6<Scalar>, NBodies> twist{}, twist_rate{};
+  /// Subtree sums about o: the inertia, the 3x3 block of the velocity-derivative matrix B
+  /// (docs/dynamics.md, "Derivatives"), the linear momentum, and of the external loads
+  /// sum([n x] + [(r - o) x][f x]) and sum(f).
+  Array<RigidInertia<Scalar>, NBodies> inertia{};
+  Array<Matrix3<Scalar>, NBodies> coriolis{};
+  Array<Vector3<Scalar>, NBodies> momentum{};
+  Array<Matrix3<Scalar>, NBodies> load_moment{};
+  Array<Vector3<Scalar>, NBodies> load_force{};
+  /// Per joint: its motion vector s at o, d(twist)/dq and d(twist rate)/dq of its subtree in the
+  /// subtree's own frame (Psi_dot = t_parent x s, Psi_ddot = tdot_parent x s + t_parent x Psi_dot).
+  Array<Vector6<Scalar>, NBodies> motion{}, motion_rate{}, motion_acceleration{};
+  /// Per joint: the subtree's wrench derivatives along its own coordinate and rate (the columns
+  /// that the joints above it read), and its rows' factors M_i s, B_i^T s (angular), E_i^T s.
+  Array<Vector6<Scalar>, NBodies> wrench_by_q{}, wrench_by_u{}, inertia_motion{};
+  Array<Vector3<Scalar>, NBodies> coriolis_motion{}, load_motion{};
+  /// Inverse dynamics' [tau0; taum] at the state (inverse_dynamics_derivatives) and forward
+  /// dynamics' [u0dot; umdot] (forward_dynamics_derivatives).
+  JointSpaceVector<Scalar, N> tau, udot;
+  /// forward_dynamics_derivatives: the inverse-dynamics derivatives at udot = FD, and H.
+  JointSpaceMatrix<Scalar, N> dtau_dq, dtau_du, inertia_matrix;
+  InverseInertiaData<Scalar, N, NB> inverse_inertia;
+
+  /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
+  DerivativesData() {
+    if constexpr (NB != Dynamic) resize(NBodies, N);
+  }
+  /// Sized for the model (allocates only when the model is Dynamic).
+  explicit DerivativesData(const Model<Scalar, N, NB>& model) {
+    resize(model.num_bodies(), model.num_coordinates());
+  }
+
+  void resize(int num_bodies, int num_coordinates) {
+    const int nu = 6 + num_coordinates;
+    tau.setZero(nu); udot.setZero(nu);
+    dtau_dq.setZero(nu, nu); dtau_du.setZero(nu, nu); inertia_matrix.setZero(nu, nu);
+    inverse_inertia.resize(num_bodies, num_coordinates);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(twist, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(twist_rate, num_bodies);
+    detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(inertia, num_bodies);
+    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(coriolis, num_bodies);
+    detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(momentum, num_bodies);
+    detail::resize_if_dynamic<Matrix3<Scalar>, NBodies>(load_moment, num_bodies);
+    detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(load_force, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_acceleration, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(wrench_by_q, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(wrench_by_u, num_bodies);
+    detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(inertia_motion, num_bodies);
+    detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(coriolis_motion, num_bodies);
+    detail::resize_if_dynamic<Vector3<Scalar>, NBodies>(load_motion, num_bodies);
+    for (int i = 0; i < num_bodies; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      twist[k].setZero(); twist_rate[k].setZero(); inertia[k] = RigidInertia<Scalar>{};
+      coriolis[k].setZero(); momentum[k].setZero(); load_moment[k].setZero(); load_force[k].setZero();
+      motion[k].setZero(); motion_rate[k].setZero(); motion_acceleration[k].setZero();
+      wrench_by_q[k].setZero(); wrench_by_u[k].setZero(); inertia_motion[k].setZero();
+      coriolis_motion[k].setZero(); load_motion[k].setZero();
+    }
+  }
+};
+
+}  // namespace spart

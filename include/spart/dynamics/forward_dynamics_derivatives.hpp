@@ -1,0 +1,46 @@
+// spart/dynamics/forward_dynamics_derivatives.hpp - the partial derivatives of forward
+// dynamics with respect to the configuration, the velocities and the generalized forces.
+#pragma once
+
+#include "spart/dynamics/forward_dynamics.hpp"
+#include "spart/dynamics/inverse_dynamics_derivatives.hpp"
+#include "spart/dynamics/inverse_generalized_inertia.hpp"
+
+namespace spart {
+
+/// The derivatives of udot = [u0dot; umdot] = forward_dynamics(q, u, tau, wF) with respect to
+/// the configuration increment delta = [dtheta; dr0; dqm], to u and to tau = [tau0; taum], each
+/// (6 + n) x (6 + n), coordinates ordered as in inverse_dynamics_derivatives. Inverse dynamics
+/// holds H udot + C u - N^T wF = tau at every state, so at udot = FD:
+/// dudot/dq = -H^-1 dtau/dq, dudot/du = -H^-1 dtau/du and dudot/dtau = H^-1, with H^-1 from
+/// inverse_generalized_inertia. A floating base (tau0 = 0, not an input) is the same call with
+/// tau0 = 0: its dudot/dtaum is the last n columns of dudot_dtau.
+/// Writes udot into work.udot, the inverse-dynamics derivatives into work.dtau_dq, work.dtau_du
+/// and H into work.inertia_matrix, and fills kin.twist_rate and dyn. Needs update_kinematics.
+/// Returns false when forward dynamics or H^-1 fails (a joint that moves no inertia, a
+/// non-finite result); the outputs are then unreliable. Dynamic outputs are resized if needed.
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
+bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
+                                  const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                                  DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
+  const int nq = model.num_coordinates(), nu = 6 + nq;
+  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic) dudot_dq.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic) dudot_du.derived().resize(nu, nu);
+  bool ok;
+  {
+    auto umdot = detail::joint_part<N>(work.udot, nq);
+    ok = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
+  }
+  inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
+                               wF0, wFm, work.dtau_dq, work.dtau_du, work.inertia_matrix);
+  ok = inverse_generalized_inertia(model, kin, dyn, work.inverse_inertia, dudot_dtau) && ok;
+  // coefficient-based products: Eigen's blocked product of runtime-sized matrices would take
+  // its workspace from the heap
+  dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
+  dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
+  return ok;
+}
+
+}  // namespace spart

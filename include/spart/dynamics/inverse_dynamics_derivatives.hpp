@@ -1,0 +1,234 @@
+// spart/dynamics/inverse_dynamics_derivatives.hpp - the partial derivatives of flying-base
+// inverse dynamics with respect to the configuration, the velocities and the accelerations,
+// by the chain rule through the Newton-Euler passes, O(n^2).
+#pragma once
+
+#include "spart/dynamics/derivatives_data.hpp"
+#include "spart/dynamics/inverse_dynamics.hpp"
+
+namespace spart {
+
+namespace detail {
+/// a x b for motion vectors [angular; linear at one point]: how b changes as the frame it is
+/// fixed in moves with a.
+template <class DA, class DB>
+SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_motion(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DB>& b) noexcept {
+  Vector6<typename DA::Scalar> out;
+  assign_cross(out.template head<3>(), a.template head<3>(), b.template head<3>());
+  out.template tail<3>() = a.template head<3>().cross(b.template tail<3>()) + a.template tail<3>().cross(b.template head<3>());
+  return out;
+}
+/// a x* f for a motion vector a and a wrench f [torque; force] about the same point.
+template <class DA, class DF>
+SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_force(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DF>& f) noexcept {
+  Vector6<typename DA::Scalar> out;
+  out.template head<3>() = a.template head<3>().cross(f.template head<3>()) + a.template tail<3>().cross(f.template tail<3>());
+  assign_cross(out.template tail<3>(), a.template head<3>(), f.template tail<3>());
+  return out;
+}
+
+/// The joint-force vector [tau0; taum]'s two parts as the expressions inverse_dynamics writes.
+template <int N, class Derived>
+auto joint_part(Eigen::MatrixBase<Derived>& v, int nq) noexcept {
+  if constexpr (N == Dynamic) return v.segment(6, nq);
+  else { (void)nq; return v.template segment<N>(6); }
+}
+
+/// The subtree wrench derivatives of one motion column (docs/dynamics.md, "Derivatives"):
+/// M psi_ddot + B psi_dot - E omega (along a coordinate) and M d + B s (along its rate), with
+/// B = [coriolis, 0; -2 [momentum x], 0] and E = [load_moment; [load_force x]] of the subtree.
+template <class Scalar, int N, int NB>
+struct SubtreeWrenchRates {
+  const DerivativesData<Scalar, N, NB>& d;
+  std::size_t k;
+  Vector6<Scalar> coriolis(const Vector6<Scalar>& psi) const noexcept {
+    Vector6<Scalar> out;
+    out.template head<3>().noalias() = d.coriolis[k] * psi.template head<3>();
+    out.template tail<3>() = Scalar(-2) * d.momentum[k].cross(psi.template head<3>());
+    return out;
+  }
+  Vector6<Scalar> load(const Vector3<Scalar>& w) const noexcept {
+    Vector6<Scalar> out;
+    out.template head<3>().noalias() = d.load_moment[k] * w;
+    out.template tail<3>() = d.load_force[k].cross(w);
+    return out;
+  }
+  /// Row factors of the subtree's own joint rows: M s, B^T s (angular part; its linear part is
+  /// zero) and E^T s.
+  void row_factors(const Vector6<Scalar>& s, Vector6<Scalar>& Ms, Vector3<Scalar>& Bs, Vector3<Scalar>& Es) const noexcept {
+    d.inertia[k].apply_to(s, Ms);
+    Bs.noalias() = d.coriolis[k].transpose() * s.template head<3>();
+    Bs += Scalar(2) * d.momentum[k].cross(s.template tail<3>());
+    Es.noalias() = d.load_moment[k].transpose() * s.template head<3>();
+    Es -= d.load_force[k].cross(s.template tail<3>());
+  }
+};
+}  // namespace detail
+
+/// Flying base: the derivatives of [tau0; taum] = inverse_dynamics(q, u, udot, wF) (tau0 =
+/// [torque, base frame; force, inertial]) with respect to the configuration increment
+/// delta = [dtheta; dr0; dqm] (R0 <- R0 exp([dtheta x]), dtheta in the base frame; r0 <- r0 + dr0;
+/// qm <- qm + dqm), to u = [u0; um] and to udot (= H), each (6 + n) x (6 + n), with the external
+/// wrenches wF0, wFm held fixed in the inertial frame at the centres of mass.
+/// In one fixed frame (inertial axes, point o = r0), perturbing coordinate j moves j's subtree
+/// rigidly along its motion vector s_j: in the subtree's own frame the twists change by
+/// Psi_dot_j = t_parent x s_j and the twist rates by Psi_ddot_j + Psi_dot_j x t, so that the
+/// subtree's wrench changes by M Psi_ddot + B Psi_dot - E omega_j, with M, B, E the subtree sums.
+/// Entry (i, j), j on i's path to the base: s_i . (that, summed over i's subtree); j below i:
+/// s_i . (j's subtree change + s_j x* F_j) (F_j: the wrench j's joint transmits). The velocity
+/// columns are alike (docs/dynamics.md, "Derivatives"). O(n) per body, then O(depth) per entry.
+/// Also writes tau into work.tau, the twist rates into kin.twist_rate and dyn as inverse_dynamics
+/// does. Needs update_kinematics. Non-finite input propagates to the outputs. Dynamic outputs
+/// are resized if needed.
+template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
+void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
+                                  const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                                  DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
+  const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
+  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic) dtau_dq.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic) dtau_du.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DH>::RowsAtCompileTime == Dynamic) dtau_dudot.derived().resize(nu, nu);
+  eigen_assert(dtau_dq.rows() == nu && dtau_du.rows() == nu && dtau_dudot.rows() == nu);
+  eigen_assert(static_cast<int>(work.twist.size()) == nb && work.tau.size() == nu);
+  {
+    auto taum = detail::joint_part<N>(work.tau, nq);
+    inverse_dynamics(model, kin, dyn, u0dot, umdot, wF0, wFm, work.tau.template head<6>(), taum);
+  }
+  const Vector3<Scalar> o = kin.r[0];
+  // 1. each body about o: twist, twist rate, inertia, B's 3x3 block, momentum, loads
+  for (int i = 0; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Scalar m = model.bodies()[k].mass;
+    const Vector3<Scalar> c = kin.r[k] - o;
+    const Vector3<Scalar> w = kin.twist[k].template head<3>(), vc = kin.twist[k].template tail<3>();
+    const Vector3<Scalar> dw = kin.twist_rate[k].template head<3>();
+    Vector6<Scalar>& t = work.twist[k];
+    t.template head<3>() = w;
+    t.template tail<3>() = vc + c.cross(w);
+    work.twist_rate[k].template head<3>() = dw;
+    work.twist_rate[k].template tail<3>() = kin.twist_rate[k].template tail<3>() + vc.cross(w) + c.cross(dw);
+    RigidInertia<Scalar>& M = work.inertia[k];
+    M.mass = m;
+    M.first_moment = m * c;
+    M.rotational = kin.inertia[k] - m * skew(c) * skew(c);
+    // B = [w x]* M - M [w x] + [. x]* (M t): with h = m c and v = t's linear part, its only
+    // nonzero blocks are [w x] J - J [w x] - [v x][h x] - [h x][v x] - [(J w + h x v) x] and
+    // -2 [m vc x] below it (the derivative of M tdot + t x* M t along the twist).
+    const Matrix3<Scalar> W = skew(w), V = skew(Vector3<Scalar>(t.template tail<3>())), Hx = skew(M.first_moment);
+    const Vector3<Scalar> angular_momentum = M.rotational * w + M.first_moment.cross(t.template tail<3>());
+    work.coriolis[k].noalias() = W * M.rotational - M.rotational * W - V * Hx - Hx * V;
+    work.coriolis[k] -= skew(angular_momentum);
+    work.momentum[k] = m * vc;
+    const Vector6<Scalar> load = i == 0 ? Vector6<Scalar>(wF0) : Vector6<Scalar>(wFm.col(i - 1));
+    work.load_moment[k].noalias() = skew(c) * skew(Vector3<Scalar>(load.template tail<3>()));
+    work.load_moment[k] += skew(Vector3<Scalar>(load.template head<3>()));
+    work.load_force[k] = load.template tail<3>();
+  }
+  // 2. inward: subtree sums (all about the one point o)
+  for (int i = nb - 1; i > 0; --i) {
+    const auto k = static_cast<std::size_t>(i), p = static_cast<std::size_t>(model.bodies()[k].parent);
+    work.inertia[p].mass += work.inertia[k].mass;
+    work.inertia[p].first_moment += work.inertia[k].first_moment;
+    work.inertia[p].rotational += work.inertia[k].rotational;
+    work.coriolis[p] += work.coriolis[k];
+    work.momentum[p] += work.momentum[k];
+    work.load_moment[p] += work.load_moment[k];
+    work.load_force[p] += work.load_force[k];
+  }
+  // 3. each joint: its motion vector about o, the derivatives of its subtree's motion, the
+  //    subtree's wrench changes (its column below the diagonal) and its row factors
+  for (int i = 1; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body<Scalar>& b = model.bodies()[k];
+    if (b.coordinate < 0) continue;
+    const auto p = static_cast<std::size_t>(b.parent);
+    const Vector6<Scalar> s = shift_twist(joint_twist_vector(model, kin, i), Vector3<Scalar>(o - kin.r[k]));
+    work.motion[k] = s;
+    const Vector6<Scalar> psi_dot = detail::cross_motion(work.twist[p], s);
+    const Vector6<Scalar> psi_ddot = detail::cross_motion(work.twist_rate[p], s) + detail::cross_motion(work.twist[p], psi_dot);
+    work.motion_rate[k] = psi_dot;
+    work.motion_acceleration[k] = psi_ddot;
+    const detail::SubtreeWrenchRates<Scalar, N, NB> subtree{work, k};
+    const Vector6<Scalar> F = shift_wrench(dyn.wrench[k], Vector3<Scalar>(kin.r[k] - o));
+    work.wrench_by_q[k] = work.inertia[k].apply(psi_ddot) + subtree.coriolis(psi_dot) - subtree.load(s.template head<3>()) +
+                          detail::cross_force(s, F);
+    work.wrench_by_u[k] = Scalar(2) * work.inertia[k].apply(psi_dot) + subtree.coriolis(s);
+    subtree.row_factors(s, work.inertia_motion[k], work.coriolis_motion[k], work.load_motion[k]);
+  }
+  // the base's six columns: S0 = diag(R0, 1) about o = r0; a turn dtheta moves the system
+  // about r0 (Psi_dot = [0; v0 x w], Psi_ddot = [0; a0 x w], rate column [w0 x w; 2 v0 x w],
+  // w = R0 dtheta), a shift dr0 changes nothing in the system's own frame
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  const Vector3<Scalar> w0 = work.twist[0].template head<3>(), v0 = kin.twist[0].template tail<3>();
+  const Vector3<Scalar> a0 = u0dot.template tail<3>();
+  Matrix6<Scalar> S0 = Matrix6<Scalar>::Identity(), psi_dot0 = Matrix6<Scalar>::Zero(), psi_ddot0 = Matrix6<Scalar>::Zero(),
+                  rate0 = Matrix6<Scalar>::Zero();
+  S0.template topLeftCorner<3, 3>() = R0;
+  for (int c = 0; c < 3; ++c) {
+    const Vector3<Scalar> w = R0.col(c);
+    psi_dot0.col(c).template tail<3>() = v0.cross(w);
+    psi_ddot0.col(c).template tail<3>() = a0.cross(w);
+    rate0.col(c).template head<3>() = w0.cross(w);
+    rate0.col(c).template tail<3>() = Scalar(2) * v0.cross(w);
+  }
+  dtau_dq.setZero();  // entries between joints on different branches stay zero
+  dtau_du.setZero();
+  dtau_dudot.setZero();
+  // 4. the entries: rows i against the columns on i's path (and, mirrored in the index pair,
+  //    those rows against column i)
+  for (int i = 1; i < nb; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int ci = model.bodies()[k].coordinate;
+    if (ci < 0) continue;
+    const int ri = 6 + ci;
+    const Vector6<Scalar>& Ms = work.inertia_motion[k];
+    const Vector3<Scalar>& Bs = work.coriolis_motion[k];
+    const Vector3<Scalar>& Es = work.load_motion[k];
+    for (int j = i; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
+      const auto kj = static_cast<std::size_t>(j);
+      const int cj = model.bodies()[kj].coordinate;
+      if (cj < 0) continue;
+      const int rj = 6 + cj;
+      const Vector6<Scalar>& s = work.motion[kj];
+      const Vector6<Scalar>& psi_dot = work.motion_rate[kj];
+      dtau_dq(ri, rj) = detail::dot6(Ms, work.motion_acceleration[kj]) + Bs.dot(psi_dot.template head<3>()) -
+                        Es.dot(s.template head<3>());
+      dtau_du(ri, rj) = Scalar(2) * detail::dot6(Ms, psi_dot) + Bs.dot(s.template head<3>());
+      dtau_dudot(ri, rj) = dtau_dudot(rj, ri) = detail::dot6(Ms, s);
+      if (j != i) {
+        dtau_dq(rj, ri) = detail::dot6(s, work.wrench_by_q[k]);
+        dtau_du(rj, ri) = detail::dot6(s, work.wrench_by_u[k]);
+      }
+    }
+    for (int c = 0; c < 6; ++c) {
+      dtau_dq(ri, c) = detail::dot6(Ms, psi_ddot0.col(c)) - (c < 3 ? Es.dot(S0.col(c).template head<3>()) : Scalar(0));
+      dtau_du(ri, c) = detail::dot6(Ms, rate0.col(c)) + Bs.dot(S0.col(c).template head<3>());
+      dtau_dudot(ri, c) = dtau_dudot(c, ri) = detail::dot6(Ms, S0.col(c));
+      dtau_dq(c, ri) = detail::dot6(S0.col(c), work.wrench_by_q[k]);
+      dtau_du(c, ri) = detail::dot6(S0.col(c), work.wrench_by_u[k]);
+    }
+  }
+  // 5. the base rows against the base columns; the linear rows also turn with the base:
+  //    d(force)/dtheta gains w x F0's force
+  const detail::SubtreeWrenchRates<Scalar, N, NB> system{work, 0};
+  const Vector3<Scalar> f0 = dyn.wrench[0].template tail<3>();
+  for (int r = 0; r < 6; ++r) {
+    Vector6<Scalar> Ms;
+    Vector3<Scalar> Bs, Es;
+    system.row_factors(S0.col(r), Ms, Bs, Es);
+    for (int c = 0; c < 6; ++c) {
+      Scalar q = detail::dot6(Ms, psi_ddot0.col(c));
+      if (c < 3) {
+        q -= Es.dot(S0.col(c).template head<3>());
+        if (r >= 3) q += R0.col(c).cross(f0)(r - 3);
+      }
+      dtau_dq(r, c) = q;
+      dtau_du(r, c) = detail::dot6(Ms, rate0.col(c)) + Bs.dot(S0.col(c).template head<3>());
+      dtau_dudot(r, c) = detail::dot6(Ms, S0.col(c));
+    }
+  }
+}
+
+}  // namespace spart
