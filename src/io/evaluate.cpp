@@ -126,7 +126,8 @@ const std::vector<std::string>& output_keys() {
       "RJ",    "RL",    "rJ",    "rL",    "e",     "g",      "t0",      "tL",      "t0dot",     "tLdot",
       "I0",    "Im",    "M0_tilde", "Mm_tilde", "H0", "H0m",  "Hm",      "C0",      "C0m",       "Cm0",
       "Cm",    "N",     "Ndot",  "r_com", "J0",    "Jm",     "J0dot",   "Jmdot",   "tau0_ID",   "taum_ID",
-      "taum_FID", "u0dot_FID", "u0dot_FD", "umdot_FD", "Hinv"};
+      "taum_FID", "u0dot_FID", "u0dot_FD", "umdot_FD", "Hinv",
+      "dtau_dq", "dtau_du", "dtau_dudot", "dudot_dq", "dudot_du", "dudot_dtau"};
   return keys;
 }
 

@@ -114,6 +114,43 @@ TEST(SpartEval, HinvInvertsH) {
   EXPECT_LT((Hinv * H - Eigen::MatrixXd::Identity(9, 9)).cwiseAbs().maxCoeff(), 1e-11);
 }
 
+TEST(SpartEval, DerivativesKeys) {
+  // The derivative keys, against what spart eval prints beside them: dtau_dudot is H,
+  // dudot_dtau its inverse, and dudot_dq = -H^-1 dtau_dq when the state's accelerations are
+  // forward dynamics' (fed back in a second run). Round-off only, as in HinvInvertsH; a wrong
+  // key, layout or evaluation point is off by O(1).
+  const std::string model = reference_file("SC_3DoF");
+  const char* base_state = R"("qm": [0.1, -0.4, 0.3], "u0": [0.1, 0, 0.2, 0, 0.1, 0], "um": [0.2, -0.1, 0.3], "taum": [0.5, -0.2, 0.1])";
+  const std::string state = write_temp("deriv.json", std::string("{") + base_state + "}");
+  const ProgramRun r = spart("eval '" + model + "' --state '" + state +
+                             "' --what dtau_dq,dtau_du,dtau_dudot,dudot_dq,dudot_du,dudot_dtau,H0,H0m,Hm,u0dot_FD,umdot_FD");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  for (const char* key : {"dtau_dq", "dtau_du", "dtau_dudot", "dudot_dq", "dudot_du", "dudot_dtau"}) {
+    ASSERT_EQ(matrix(out[key]).rows(), 9) << key;
+    ASSERT_EQ(matrix(out[key]).cols(), 9) << key;
+  }
+  Eigen::MatrixXd H(9, 9);
+  H << matrix(out["H0"]), matrix(out["H0m"]), matrix(out["H0m"]).transpose(), matrix(out["Hm"]);
+  EXPECT_LT((matrix(out["dtau_dudot"]) - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
+  EXPECT_LT((matrix(out["dudot_dtau"]) * H - Eigen::MatrixXd::Identity(9, 9)).cwiseAbs().maxCoeff(), 1e-11);
+  const auto list = [](const Eigen::MatrixXd& v) {
+    std::string s;
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + nlohmann::json(v(i)).dump();
+    return "[" + s + "]";
+  };
+  const std::string at_fd = write_temp("deriv_fd.json", std::string("{") + base_state + ", \"u0dot\": " +
+                                                            list(matrix(out["u0dot_FD"])) + ", \"umdot\": " +
+                                                            list(matrix(out["umdot_FD"])) + "}");
+  const ProgramRun r2 = spart("eval '" + model + "' --state '" + at_fd + "' --what dtau_dq,dtau_du");
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const nlohmann::json out2 = nlohmann::json::parse(r2.out);
+  const Eigen::MatrixXd Hinv = matrix(out["dudot_dtau"]);
+  const Eigen::MatrixXd dq = -Hinv * matrix(out2["dtau_dq"]), du = -Hinv * matrix(out2["dtau_du"]);
+  EXPECT_LT((matrix(out["dudot_dq"]) - dq).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, dq.cwiseAbs().maxCoeff()));
+  EXPECT_LT((matrix(out["dudot_du"]) - du).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, du.cwiseAbs().maxCoeff()));
+}
+
 TEST(SpartEval, BadStatesAreRefusedNamingTheInput) {
   const std::string model = reference_file("SC_3DoF");  // 3 coordinates, 5 links
   const std::pair<const char*, const char*> cases[] = {
@@ -300,7 +337,7 @@ TEST(SpartBench, JsonSmokeRun) {
   ASSERT_TRUE(d.contains("machine") && d.contains("results") && d.contains("fits")) << r.out;
   EXPECT_FALSE(d["machine"]["cpu"].get<std::string>().empty());
   const std::vector<std::string> algos = {"kinematics", "velocities", "jacobian", "H", "C", "id", "id_floating", "fd",
-                                          "inverse_inertia", "fd_hsolve"};
+                                          "inverse_inertia", "fd_hsolve", "id_derivatives", "fd_derivatives"};
   std::map<std::string, int> seen;  // model/path/scalar/algo
   for (const auto& x : d["results"]) {
     const std::string algo = x["algo"];
@@ -319,7 +356,7 @@ TEST(SpartBench, JsonSmokeRun) {
     EXPECT_EQ(seen["kuka_iiwa/dynamic/double/" + algo], 1) << algo;
     EXPECT_EQ(seen["kuka_iiwa/dynamic/float/" + algo], 1) << algo;
   }
-  EXPECT_EQ(d["results"].size(), 30u);
+  EXPECT_EQ(d["results"].size(), 36u);
   EXPECT_TRUE(d["fits"].empty());  // one chain size: no slope
 }
 

@@ -21,6 +21,7 @@ double condition_number(const Eigen::MatrixXd& H) {
 
 struct FloatErrors {
   double inertia = 0, convective = 0, inverse = 0, forward = 0, floating = 0, inverse_inertia = 0, cond = 0;
+  double id_derivatives = 0, fd_derivatives = 0;
 };
 
 FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
@@ -43,6 +44,11 @@ FloatErrors compare(const Model<double, 7, 7>& model, const State& s) {
   e.forward = relative_error(fd_f, fd_d);
   e.floating = relative_error(fid_f, fid_d);
   e.inverse_inertia = relative_error(f.mat.at("Hinv"), d.mat.at("Hinv"));
+  EXPECT_EQ(f.mat.at("ok_dudot")(0, 0), 1.0);
+  for (const char* key : {"dtau_dq", "dtau_du", "dtau_dudot"})
+    e.id_derivatives = std::max(e.id_derivatives, relative_error(f.mat.at(key), d.mat.at(key)));
+  for (const char* key : {"dudot_dq", "dudot_du", "dudot_dtau"})
+    e.fd_derivatives = std::max(e.fd_derivatives, relative_error(f.mat.at(key), d.mat.at(key)));
   e.cond = condition_number(d.mat.at("H"));
   return e;
 }
@@ -57,6 +63,11 @@ constexpr double kFloatRel = 3e-6;
 // spacecraft arm (cond 1.5e3), but the errors are far from it: measured worst 2.4e-6 (FD),
 // 3.5e-6 (floating ID) and 7.7e-7 (H^-1), all on the spacecraft arm. Asserted: 3e-5.
 constexpr double kFloatSolveRel = 3e-5;
+// The forward-dynamics derivatives multiply H^-1 (error up to cond(H) u) by inverse dynamics'
+// derivatives, whose largest entries (the base rows) are not where H^-1's are: measured worst
+// 3.1e-5 of the largest entry on kuka_iiwa (cond 2.8e4; 5e-6 to 1.1e-5 on the spacecraft arm),
+// against the worst-case 1.6e-3. Asserted: 2e-4.
+constexpr double kFloatDerivativesRel = 2e-4;
 
 void check(const Model<double, 7, 7>& model, const State& s, const std::string& where) {
   const FloatErrors e = compare(model, s);
@@ -66,8 +77,11 @@ void check(const Model<double, 7, 7>& model, const State& s, const std::string& 
   EXPECT_LT(e.forward, kFloatSolveRel) << where << " forward dynamics, cond(H) = " << e.cond;
   EXPECT_LT(e.floating, kFloatSolveRel) << where << " floating-base inverse dynamics";
   EXPECT_LT(e.inverse_inertia, kFloatSolveRel) << where << " H^-1";
-  std::printf("%-28s cond(H) %8.2e  H %8.1e  C %8.1e  ID %8.1e  FD %8.1e  FID %8.1e  Hinv %8.1e\n", where.c_str(), e.cond,
-              e.inertia, e.convective, e.inverse, e.forward, e.floating, e.inverse_inertia);
+  EXPECT_LT(e.id_derivatives, kFloatRel) << where << " inverse-dynamics derivatives";
+  EXPECT_LT(e.fd_derivatives, kFloatDerivativesRel) << where << " forward-dynamics derivatives";
+  std::printf("%-28s cond(H) %8.2e  H %8.1e  C %8.1e  ID %8.1e  FD %8.1e  FID %8.1e  Hinv %8.1e  dID %8.1e  dFD %8.1e\n",
+              where.c_str(), e.cond, e.inertia, e.convective, e.inverse, e.forward, e.floating, e.inverse_inertia,
+              e.id_derivatives, e.fd_derivatives);
 }
 
 TEST(FloatDynamics, KukaIiwaAgreesWithDouble) {

@@ -93,8 +93,10 @@ Outputs evaluate_kinematics(const Model& model, const Inputs& s) {
 /// Every dynamic quantity of one state in SPART's layout: M0_tilde, Mm_tilde (stack), H0, H0m,
 /// Hm, C0, C0m, Cm0, Cm, tau0_ID, taum_ID (for u0dot, umdot), taum_FID, u0dot_FID (for umdot),
 /// u0dot_FD, umdot_FD (for tau0, taum), plus H, C and u0dot/umdot of the Cholesky route
-/// (u0dot_FDchol, umdot_FDchol), H^-1 by inverse_generalized_inertia (Hinv) and the success flags
-/// (ok_FD, ok_FID, ok_FDchol, ok_Hinv as 1x1).
+/// (u0dot_FDchol, umdot_FDchol), H^-1 by inverse_generalized_inertia (Hinv), the derivatives of
+/// inverse dynamics (dtau_dq, dtau_du, dtau_dudot; at u0dot, umdot) and of forward dynamics
+/// (dudot_dq, dudot_du, dudot_dtau; at tau0, taum), and the success flags (ok_FD, ok_FID,
+/// ok_FDchol, ok_Hinv, ok_dudot as 1x1).
 template <class Model>
 Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   using Scalar = typename Model::Scalar;
@@ -147,6 +149,16 @@ Outputs evaluate_dynamics(const Model& model, const Inputs& s) {
   const bool ok_hinv = inverse_generalized_inertia(model, kin, dyn, inverse_work, Hinv);
   put("Hinv", Hinv);
   m["ok_Hinv"] = Eigen::MatrixXd::Constant(1, 1, ok_hinv ? 1.0 : 0.0);
+  // derivatives: inverse dynamics at (u0dot, umdot), forward dynamics at (tau0, taum)
+  DerivativesData<Scalar, N, NB> derivatives_work(model);
+  JointSpaceMatrix<Scalar, N> dq = Hinv, du = Hinv, dudot = Hinv;
+  dq.setConstant(nan); du.setConstant(nan); dudot.setConstant(nan);
+  inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, dq, du, dudot);
+  put("dtau_dq", dq); put("dtau_du", du); put("dtau_dudot", dudot);
+  dq.setConstant(nan); du.setConstant(nan); dudot.setConstant(nan);
+  const bool ok_derivatives = forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, dq, du, dudot);
+  put("dudot_dq", dq); put("dudot_du", du); put("dudot_dtau", dudot);
+  m["ok_dudot"] = Eigen::MatrixXd::Constant(1, 1, ok_derivatives ? 1.0 : 0.0);
   m["ok_FD"] = Eigen::MatrixXd::Constant(1, 1, ok_fd ? 1.0 : 0.0);
   m["ok_FID"] = Eigen::MatrixXd::Constant(1, 1, ok_fid ? 1.0 : 0.0);
   m["ok_FDchol"] = Eigen::MatrixXd::Constant(1, 1, ok_chol ? 1.0 : 0.0);
