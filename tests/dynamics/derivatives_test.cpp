@@ -26,15 +26,21 @@ Configuration moved(const State& s, const Eigen::VectorXd& delta) {
   return c;
 }
 
+/// The kinematics at the configuration moved by delta, with velocities u.
+Data kinematics_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, const Eigen::VectorXd& u) {
+  const Configuration c = moved(dc.state, delta);
+  Data kin(dc.model);
+  update_kinematics(dc.model, kin, c.R0, c.r0, c.qm, Vector6<double>(u.head<6>()), u.tail(dc.model.num_coordinates()));
+  return kin;
+}
+
 /// [tau0; taum] of inverse dynamics at the configuration moved by delta and the given u, udot.
 Eigen::VectorXd tau_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, const Eigen::VectorXd& u,
                        const Eigen::VectorXd& udot) {
   const ModelXd& model = dc.model;
   const int nq = model.num_coordinates();
-  const Configuration c = moved(dc.state, delta);
-  Data kin(model);
+  Data kin = kinematics_at(dc, delta, u);
   DynData dyn(model);
-  update_kinematics(model, kin, c.R0, c.r0, c.qm, Vector6<double>(u.head<6>()), u.tail(nq));
   Vector6<double> tau0;
   Eigen::VectorXd taum;
   inverse_dynamics(model, kin, dyn, Vector6<double>(udot.head<6>()), udot.tail(nq), dc.state.wF0, dc.state.wFm, tau0, taum);
@@ -102,10 +108,8 @@ Eigen::VectorXd udot_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, co
                         const Eigen::VectorXd& tau) {
   const ModelXd& model = dc.model;
   const int nq = model.num_coordinates();
-  const Configuration c = moved(dc.state, delta);
-  Data kin(model);
+  Data kin = kinematics_at(dc, delta, u);
   DynData dyn(model);
-  update_kinematics(model, kin, c.R0, c.r0, c.qm, Vector6<double>(u.head<6>()), u.tail(nq));
   Vector6<double> u0dot;
   Eigen::VectorXd umdot;
   EXPECT_TRUE(forward_dynamics(model, kin, dyn, Vector6<double>(tau.head<6>()), tau.tail(nq), dc.state.wF0, dc.state.wFm, u0dot, umdot));

@@ -12,9 +12,10 @@ namespace spart {
 /// the configuration increment delta = [dtheta; dr0; dqm], to u and to tau = [tau0; taum], each
 /// (6 + n) x (6 + n), coordinates ordered as in inverse_dynamics_derivatives. Inverse dynamics
 /// holds H udot + C u - N^T wF = tau at every state, so at udot = FD:
-/// dudot/dq = -H^-1 dtau/dq, dudot/du = -H^-1 dtau/du and dudot/dtau = H^-1, with H^-1 from
-/// inverse_generalized_inertia. A floating base (tau0 = 0, not an input) is the same call with
-/// tau0 = 0: its dudot/dtaum is the last n columns of dudot_dtau.
+/// dudot/dq = -H^-1 dtau/dq, dudot/du = -H^-1 dtau/du and dudot/dtau = H^-1, with H^-1 by
+/// inverse_generalized_inertia's passes on the articulated inertias forward dynamics formed.
+/// A floating base (tau0 = 0, not an input) is the same call with tau0 = 0: its dudot/dtaum is
+/// the last n columns of dudot_dtau.
 /// Writes udot into work.udot, the inverse-dynamics derivatives into work.dtau_dq, work.dtau_du
 /// and H into work.inertia_matrix, and fills kin.twist_rate and dyn. Needs update_kinematics.
 /// Returns false when forward dynamics or H^-1 fails (a joint that moves no inertia, a
@@ -35,11 +36,23 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   }
   inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
                                wF0, wFm, work.dtau_dq, work.dtau_du, work.inertia_matrix);
-  ok = inverse_generalized_inertia(model, kin, dyn, work.inverse_inertia, dudot_dtau) && ok;
-  // coefficient-based products: Eigen's blocked product of runtime-sized matrices would take
-  // its workspace from the heap
-  dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
-  dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
+  // H^-1 from the articulated inertias forward dynamics left in dyn (inverse dynamics does not
+  // touch them): inverse_generalized_inertia without its first pass
+  if constexpr (detail::Plain<DT>::RowsAtCompileTime == Dynamic || detail::Plain<DT>::ColsAtCompileTime == Dynamic)
+    dudot_dtau.derived().resize(nu, nu);
+  Matrix6<Scalar> W0;
+  ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
+  ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
+  if constexpr (N == Dynamic) {
+    // coefficient-based: Eigen's blocked product of runtime-sized matrices would take its
+    // workspace from the heap
+    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
+    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
+  } else {
+    // fixed sizes: the blocked product keeps its workspace on the stack (docs/performance.md)
+    dudot_dq.noalias() = -(dudot_dtau * work.dtau_dq);
+    dudot_du.noalias() = -(dudot_dtau * work.dtau_du);
+  }
   return ok;
 }
 

@@ -112,18 +112,28 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     RigidInertia<Scalar>& M = work.inertia[k];
     M.mass = m;
     M.first_moment = m * c;
-    M.rotational = kin.inertia[k] - m * skew(c) * skew(c);
+    M.rotational = kin.inertia[k];  // + m (|c|^2 1 - c c^T): the inertia about o
+    M.rotational.noalias() -= M.first_moment * c.transpose();
+    M.rotational.diagonal().array() += m * c.squaredNorm();
     // B = [w x]* M - M [w x] + [. x]* (M t): with h = m c and v = t's linear part, its only
     // nonzero blocks are [w x] J - J [w x] - [v x][h x] - [h x][v x] - [(J w + h x v) x] and
-    // -2 [m vc x] below it (the derivative of M tdot + t x* M t along the twist).
-    const Matrix3<Scalar> W = skew(w), V = skew(Vector3<Scalar>(t.template tail<3>())), Hx = skew(M.first_moment);
-    const Vector3<Scalar> angular_momentum = M.rotational * w + M.first_moment.cross(t.template tail<3>());
-    work.coriolis[k].noalias() = W * M.rotational - M.rotational * W - V * Hx - Hx * V;
-    work.coriolis[k] -= skew(angular_momentum);
+    // -2 [m vc x] below it (the derivative of M tdot + t x* M t along the twist). J is
+    // symmetric, so the first two are X + X^T with X = [w x] J, and [a x][b x] = b a^T - (a.b) 1.
+    const Vector3<Scalar> v = t.template tail<3>(), h = M.first_moment;
+    Matrix3<Scalar>& Bk = work.coriolis[k];
+    for (int col = 0; col < 3; ++col) detail::assign_cross(Bk.col(col), w, M.rotational.col(col));
+    Bk += Bk.transpose().eval();
+    Bk.noalias() -= h * v.transpose();
+    Bk.noalias() -= v * h.transpose();
+    Bk.diagonal().array() += Scalar(2) * v.dot(h);
+    Bk -= skew(Vector3<Scalar>(M.rotational * w + h.cross(v)));
     work.momentum[k] = m * vc;
+    // E's top block [n x] + [(r - o) x][f x] = [n x] + f c^T - (c.f) 1
     const Vector6<Scalar> load = i == 0 ? Vector6<Scalar>(wF0) : Vector6<Scalar>(wFm.col(i - 1));
-    work.load_moment[k].noalias() = skew(c) * skew(Vector3<Scalar>(load.template tail<3>()));
-    work.load_moment[k] += skew(Vector3<Scalar>(load.template head<3>()));
+    const Vector3<Scalar> f = load.template tail<3>();
+    work.load_moment[k] = skew(Vector3<Scalar>(load.template head<3>()));
+    work.load_moment[k].noalias() += f * c.transpose();
+    work.load_moment[k].diagonal().array() -= c.dot(f);
     work.load_force[k] = load.template tail<3>();
   }
   // 2. inward: subtree sums (all about the one point o)

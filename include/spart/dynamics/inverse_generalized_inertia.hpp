@@ -31,11 +31,11 @@ struct InverseInertiaData {
 
 namespace detail {
 /// Articulated inertias M^_i, psi_i = M^_i p_i and pivots d_i (forward_dynamics' pass 2
-/// without the bias wrenches) into dyn, and the inverse of the base block P0^T M^_0 P0.
-/// Returns false when a pivot or the base block is not positive.
+/// without the bias wrenches, the same operations) into dyn. Returns false when a pivot is not
+/// positive.
 template <class Scalar, int N, int NB>
 bool articulated_inertias(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                          DynamicsData<Scalar, N, NB>& dyn, Matrix6<Scalar>& base_inverse) noexcept {
+                          DynamicsData<Scalar, N, NB>& dyn) noexcept {
   const int nb = model.num_bodies();
   bool ok = true;
   for (int i = 0; i < nb; ++i) {
@@ -65,6 +65,14 @@ bool articulated_inertias(const Model<Scalar, N, NB>& model, const KinematicsDat
       add_shifted_inertia(X, to_parent, dyn.articulated[p]);
     }
   }
+  return ok;
+}
+
+/// The inverse of the base block P0^T M^_0 P0 of the articulated inertias in dyn; false when it
+/// is not positive definite.
+template <class Scalar, int N, int NB>
+bool articulated_base_inverse(const KinematicsData<Scalar, N, NB>& kin, const DynamicsData<Scalar, N, NB>& dyn,
+                              Matrix6<Scalar>& base_inverse) noexcept {
   const Matrix3<Scalar>& R0 = kin.R[0];
   const Matrix6<Scalar>& X0 = dyn.articulated[0];
   Matrix6<Scalar> A0;  // P0^T M^_0 P0
@@ -72,7 +80,7 @@ bool articulated_inertias(const Model<Scalar, N, NB>& model, const KinematicsDat
   A0.template topRightCorner<3, 3>().noalias() = R0.transpose() * X0.template topRightCorner<3, 3>();
   A0.template bottomLeftCorner<3, 3>() = A0.template topRightCorner<3, 3>().transpose();
   A0.template bottomRightCorner<3, 3>() = X0.template bottomRightCorner<3, 3>();
-  return invert_positive_definite_6x6(A0, base_inverse) && ok;
+  return invert_positive_definite_6x6(A0, base_inverse);
 }
 
 /// H^-1 below the diagonal, one column at a time, for coordinates in any order: column k is the
@@ -137,38 +145,17 @@ SPART_NEVER_INLINE void inverse_inertia_by_columns(const Model<Scalar, N, NB>& m
 }
 }  // namespace detail
 
-/// H^-1 for u = [u0; um] (u0 = [base-frame angular; inertial CoM linear]): the (6 + n) x (6 + n)
-/// symmetric matrix whose column k is the acceleration u_dot that a unit generalized force on
-/// coordinate k produces from rest, with no other load (forward_dynamics' three passes with the
-/// velocity and external-load terms dropped), for all columns at once:
-///  1. inward, once: articulated inertias M^_i = M_i + sum_c B_ci^T (M^_c - psi_c psi_c^T / d_c) B_ci,
-///     psi_c = M^_c p_c, d_c = p_c^T psi_c, and the inverse W0 of the base block P0^T M^_0 P0;
-///  2. inward over the unit forces: F_i, the bias wrenches of body i (one column per force; only
-///     forces inside i's subtree reach it), gives h_i = (e_i - F_i^T p_i) / d_i, and
-///     F_parent += B^T (F_i + psi_i h_i^T); at the base, H^-1's base rows -W0 P0^T F_0 and W0;
-///  3. outward: the accelerations A_i = B A_parent (A_0 = P0 times the base rows) give joint i's
-///     entries h_i - A_i^T psi_i / d_i, and A_i += p_i (those entries).
-/// With the coordinates in body order (each body's coordinate after those of the bodies before
-/// it) only the entries on and below the diagonal are formed, each a short product over 6 rows:
-/// O(n^2), like Pinocchio's computeMinverse. Coordinates in any other order take one column at a
-/// time (the same passes per unit force, O(n) each). The lower triangle is mirrored, so the
-/// result is symmetric to the last bit. Fills dyn.articulated, dyn.articulated_motion,
-/// dyn.pivot and dyn.motion (and uses dyn.articulated_force and dyn.bias_acceleration as scratch
-/// for coordinates out of body order). Needs forward_kinematics and link_inertias (velocities
-/// are not read). Returns false when a pivot d_i or the base block is not positive (a joint
-/// that moves no inertia) or the result is not finite; Hinv is then unreliable. A Dynamic Hinv
-/// is resized if needed.
+namespace detail {
+/// inverse_generalized_inertia's passes 2 and 3 (and the mirror), given the articulated
+/// inertias, psi_i, d_i and p_i in dyn (from articulated_inertias or forward_dynamics, which
+/// leave the same numbers) and the inverse W0 of the base block. Returns whether H^-1 is finite.
 template <class Scalar, int N, int NB, class Derived>
-bool inverse_generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
-                                 DynamicsData<Scalar, N, NB>& dyn, InverseInertiaData<Scalar, N, NB>& work,
-                                 Derived&& Hinv) noexcept {
+bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                      DynamicsData<Scalar, N, NB>& dyn, InverseInertiaData<Scalar, N, NB>& work,
+                                      const Matrix6<Scalar>& W0, Derived& Hinv) noexcept {
   const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
-  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
-    Hinv.derived().resize(nu, nu);
   eigen_assert(Hinv.rows() == nu && Hinv.cols() == nu);
   eigen_assert(static_cast<int>(work.columns.size()) == nb && work.columns[0].cols() == nu);
-  Matrix6<Scalar> W0;
-  const bool ok = detail::articulated_inertias(model, kin, dyn, W0);
   bool body_order = true;
   for (int j = 1, seen = 0; j < nb; ++j) {
     const int c = model.bodies()[static_cast<std::size_t>(j)].coordinate;
@@ -252,7 +239,42 @@ bool inverse_generalized_inertia(const Model<Scalar, N, NB>& model, const Kinema
   }
   for (int c = 1; c < nu; ++c)
     for (int r = 0; r < c; ++r) Hinv(r, c) = Hinv(c, r);
-  return ok && Hinv.allFinite();
+  return Hinv.allFinite();
+}
+}  // namespace detail
+
+/// H^-1 for u = [u0; um] (u0 = [base-frame angular; inertial CoM linear]): the (6 + n) x (6 + n)
+/// symmetric matrix whose column k is the acceleration u_dot that a unit generalized force on
+/// coordinate k produces from rest, with no other load (forward_dynamics' three passes with the
+/// velocity and external-load terms dropped), for all columns at once:
+///  1. inward, once: articulated inertias M^_i = M_i + sum_c B_ci^T (M^_c - psi_c psi_c^T / d_c) B_ci,
+///     psi_c = M^_c p_c, d_c = p_c^T psi_c, and the inverse W0 of the base block P0^T M^_0 P0;
+///  2. inward over the unit forces: F_i, the bias wrenches of body i (one column per force; only
+///     forces inside i's subtree reach it), gives h_i = (e_i - F_i^T p_i) / d_i, and
+///     F_parent += B^T (F_i + psi_i h_i^T); at the base, H^-1's base rows -W0 P0^T F_0 and W0;
+///  3. outward: the accelerations A_i = B A_parent (A_0 = P0 times the base rows) give joint i's
+///     entries h_i - A_i^T psi_i / d_i, and A_i += p_i (those entries).
+/// With the coordinates in body order (each body's coordinate after those of the bodies before
+/// it) only the entries on and below the diagonal are formed, each a short product over 6 rows:
+/// O(n^2), like Pinocchio's computeMinverse. Coordinates in any other order take one column at a
+/// time (the same passes per unit force, O(n) each). The lower triangle is mirrored, so the
+/// result is symmetric to the last bit. Fills dyn.articulated, dyn.articulated_motion,
+/// dyn.pivot and dyn.motion (and uses dyn.articulated_force and dyn.bias_acceleration as scratch
+/// for coordinates out of body order). Needs forward_kinematics and link_inertias (velocities
+/// are not read). Returns false when a pivot d_i or the base block is not positive (a joint
+/// that moves no inertia) or the result is not finite; Hinv is then unreliable. A Dynamic Hinv
+/// is resized if needed.
+template <class Scalar, int N, int NB, class Derived>
+bool inverse_generalized_inertia(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
+                                 DynamicsData<Scalar, N, NB>& dyn, InverseInertiaData<Scalar, N, NB>& work,
+                                 Derived&& Hinv) noexcept {
+  const int nu = 6 + model.num_coordinates();
+  if constexpr (detail::Plain<Derived>::RowsAtCompileTime == Dynamic || detail::Plain<Derived>::ColsAtCompileTime == Dynamic)
+    Hinv.derived().resize(nu, nu);
+  Matrix6<Scalar> W0;
+  bool ok = detail::articulated_inertias(model, kin, dyn);
+  ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
+  return detail::inverse_inertia_from_articulated(model, kin, dyn, work, W0, Hinv) && ok;
 }
 
 }  // namespace spart
