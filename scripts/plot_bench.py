@@ -3,9 +3,10 @@
 (docs/performance.md).
 
     scripts/plot_bench.py bench.csv docs/images/bench.png
+    scripts/plot_bench.py bench.json docs/images/bench_derivatives.png id_derivatives,fd_derivatives,inverse_inertia
 
 Needs matplotlib (scripts/bench's venv: build/pin-venv/bin/pip install matplotlib).
-Plots the chain sweep: spart at fixed sizes (double and float) and Pinocchio (double), log-log,
+Plots the chain sweep of the given algorithms (default: the nine of the main table): spart at fixed sizes (double and float) and Pinocchio (double), log-log,
 the fastest round of each case (min_ns: the statistic docs/performance.md compares, as the
 least disturbed by a shared machine).
 """
@@ -24,7 +25,7 @@ SERIES = [("spart", "fixed", "double", "-o", "spart double"), ("spart", "fixed",
           ("pinocchio", "dynamic", "double", ":^", "Pinocchio double")]
 
 
-def main(source: str, target: str) -> None:
+def main(source: str, target: str, algos: list) -> None:
     points = defaultdict(list)
     with open(source, newline="") as f:
         rows = json.load(f)["results"] if source.endswith(".json") else list(csv.DictReader(f))
@@ -33,8 +34,10 @@ def main(source: str, target: str) -> None:
                 continue
             key = (row["algo"], row["library"], row["path"], row["scalar"])
             points[key].append((int(row["n"]), float(row["min_ns"])))
-    fig, axes = plt.subplots(3, 3, figsize=(12, 11), sharex=True)
-    for ax, algo in zip(axes.flat, ALGOS):
+    cols = min(3, len(algos))
+    rows_of_plots = (len(algos) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_of_plots, cols, figsize=(4 * cols, 3.7 * rows_of_plots), sharex=True, squeeze=False)
+    for ax, algo in zip(axes.flat, algos):
         for library, path, scalar, style, label in SERIES:
             data = sorted(points.get((algo, library, path, scalar), []))
             if data:
@@ -52,6 +55,6 @@ def main(source: str, target: str) -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2], sys.argv[3].split(",") if len(sys.argv) == 4 else ALGOS)

@@ -27,12 +27,13 @@ struct Workbench {
   DynamicsData<Scalar, N, NB> dyn;
   DenseDynamicsData<Scalar, N> dense;
   InverseInertiaData<Scalar, N, NB> inverse_work;
+  DerivativesData<Scalar, N, NB> derivatives_work;
   Matrix3<Scalar> R0;
   Vector3<Scalar> r0;
   VectorM qm, um, umdot, taum, taum_out, umdot_out;
   Vector6<Scalar> u0, u0dot, tau0, tau0_out, u0dot_out, wF0;
   Wrenches wFm;
-  MatrixU H, C, Hinv;
+  MatrixU H, C, Hinv, d_dq, d_du, d_dx;
   Matrix6<Scalar> J0;
   Matrix6N<Scalar, N> Jm;
   int tip_body;
@@ -42,7 +43,8 @@ struct Workbench {
       : model(m), kin(make(m, static_cast<KinematicsData<Scalar, N, NB>*>(nullptr))),
         dyn(make(m, static_cast<DynamicsData<Scalar, N, NB>*>(nullptr))),
         dense(make(m, static_cast<DenseDynamicsData<Scalar, N>*>(nullptr))),
-        inverse_work(make(m, static_cast<InverseInertiaData<Scalar, N, NB>*>(nullptr))) {
+        inverse_work(make(m, static_cast<InverseInertiaData<Scalar, N, NB>*>(nullptr))),
+        derivatives_work(make(m, static_cast<DerivativesData<Scalar, N, NB>*>(nullptr))) {
     const int nq = m.num_coordinates(), nl = m.num_links();
     const auto cast = [](const Eigen::VectorXd& v) { return VectorM(v.cast<Scalar>()); };
     R0 = s.R0.cast<Scalar>();
@@ -61,6 +63,9 @@ struct Workbench {
     H.setZero(6 + nq, 6 + nq);
     C.setZero(6 + nq, 6 + nq);
     Hinv.setZero(6 + nq, 6 + nq);
+    d_dq.setZero(6 + nq, 6 + nq);
+    d_du.setZero(6 + nq, 6 + nq);
+    d_dx.setZero(6 + nq, 6 + nq);
     Jm.setZero(6, nq);
     tip_body = nl;
     tip_offset = s.tip_offset.cast<Scalar>();
@@ -109,6 +114,14 @@ struct Workbench {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
     return forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, u0dot_out, umdot_out);
   }
+  void id_derivatives() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, d_dq, d_du, d_dx);
+  }
+  bool fd_derivatives() noexcept {
+    update_kinematics(model, kin, R0, r0, qm, u0, um);
+    return forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, d_dq, d_du, d_dx);
+  }
   bool dense_forward_dynamics() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
     return forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_out, umdot_out);
@@ -131,7 +144,7 @@ Case::Body timed(std::shared_ptr<W> w, Call call, Out W::*... out) {
   };
 }
 
-/// The ten algorithms of `spart bench` on one model (names: docs/performance.md).
+/// The twelve algorithms of `spart bench` on one model (names: docs/performance.md).
 template <class Scalar, int N, int NB>
 void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scalar, N, NB>& model, const State& state) {
   using W = Workbench<Scalar, N, NB>;
@@ -156,6 +169,8 @@ void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scala
   add("fd", timed(w, [](W& b) { benchmark::DoNotOptimize(b.recursive_forward_dynamics()); }, &W::umdot_out));
   add("inverse_inertia", timed(w, [](W& b) { benchmark::DoNotOptimize(b.inverse_inertia()); }, &W::Hinv));
   add("fd_hsolve", timed(w, [](W& b) { benchmark::DoNotOptimize(b.dense_forward_dynamics()); }, &W::umdot_out));
+  add("id_derivatives", timed(w, [](W& b) { b.id_derivatives(); }, &W::d_dq, &W::d_du));
+  add("fd_derivatives", timed(w, [](W& b) { benchmark::DoNotOptimize(b.fd_derivatives()); }, &W::d_dq, &W::d_du));
 }
 
 }  // namespace spart::bench

@@ -13,10 +13,12 @@
 
 #include "cases.hpp"
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -35,6 +37,8 @@ const char* pinocchio_counterpart(const std::string& algo) {
   if (algo == "id") return "rnea";
   if (algo == "fd") return "aba";
   if (algo == "inverse_inertia") return "computeMinverse";
+  if (algo == "id_derivatives") return "computeRNEADerivatives";
+  if (algo == "fd_derivatives") return "computeABADerivatives";
   return "";
 }
 bool pinocchio_available() { return true; }
@@ -136,6 +140,58 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / std::max(1.0, b.norm());
 }
 
+/// The derivatives through the change of coordinates of docs/dynamics.md ("Derivatives"):
+/// T maps spart's u and configuration increment to Pinocchio's v and tangent, but T depends on
+/// R0 and Pinocchio's base acceleration on v, so each derivative gains the blocks below.
+template <class Report>
+void check_derivatives(const ModelXd& m, const Converted& c, const State& s, const PinState& p, const Report& report) {
+  const int nq = m.num_coordinates(), nu = 6 + nq;
+  const Eigen::MatrixXd T = velocity_map(m, c, s.R0);
+  const Eigen::Matrix3d& R0 = s.R0;
+  const Eigen::Vector3d v_b = p.v.head<3>(), w_b = p.v.segment<3>(3);
+  const auto upper_to_full = [](Eigen::MatrixXd X) {
+    X.triangularView<Eigen::StrictlyLower>() = X.transpose();
+    return X;
+  };
+  KinematicsData<double, Dynamic> kin(m);
+  DynamicsData<double, Dynamic> dyn(m);
+  DerivativesData<double, Dynamic> work(m);
+  const Eigen::MatrixXd wFm = Eigen::MatrixXd::Zero(6, m.num_links());
+  const Vector6<double> wF0 = Vector6<double>::Zero();
+  pin::Data data(c.model);
+  // inverse dynamics: dtau/ddelta = T^T (Dq T + Dv Vq + M Aq) + G, dtau/du = T^T (Dv T + M Au)
+  Eigen::MatrixXd dq(nu, nu), du(nu, nu), dudot(nu, nu);
+  update_kinematics(m, kin, s.R0, s.r0, s.qm, s.u0, s.um);
+  inverse_dynamics_derivatives(m, kin, dyn, work, s.u0dot, s.umdot, wF0, wFm, dq, du, dudot);
+  pin::computeRNEADerivatives(c.model, data, p.q, p.v, p.a);
+  const Eigen::MatrixXd M = upper_to_full(data.M);
+  Eigen::MatrixXd Vq = Eigen::MatrixXd::Zero(nu, nu), Aq = Vq, Au = Vq, G = Vq;
+  Vq.topLeftCorner<3, 3>() = skew(v_b);
+  Aq.topLeftCorner<3, 3>() = skew(Eigen::Vector3d(R0.transpose() * s.u0dot.tail<3>())) - skew(w_b) * skew(v_b);
+  Au.topLeftCorner<3, 3>() = skew(v_b);
+  Au.block<3, 3>(0, 3) = -skew(w_b) * R0.transpose();
+  G.block<3, 3>(3, 0) = -R0 * skew(Eigen::Vector3d(data.tau.head<3>()));
+  report("dtau/dq", relative_difference(T.transpose() * (data.dtau_dq * T + data.dtau_dv * Vq + M * Aq) + G, dq));
+  report("dtau/du", relative_difference(T.transpose() * (data.dtau_dv * T + M * Au), du));
+  report("dtau/dudot", relative_difference(T.transpose() * M * T, dudot));
+  // forward dynamics: udot = T^T (a_pin + [w_b x v_b; 0]) with a_pin = ABA(q, T u, T tau)
+  update_kinematics(m, kin, s.R0, s.r0, s.qm, s.u0, s.um);
+  forward_dynamics_derivatives(m, kin, dyn, work, s.tau0, s.taum, wF0, wFm, dq, du, dudot);
+  pin::computeABADerivatives(c.model, data, p.q, p.v, p.tau);
+  const Eigen::MatrixXd Minv = upper_to_full(data.Minv);
+  const Eigen::VectorXd y = T * work.udot;  // a_pin + [w_b x v_b; 0]
+  Eigen::MatrixXd Tq = Eigen::MatrixXd::Zero(nu, nu), Cq = Tq, Cu = Tq, K = Tq;
+  Tq.topLeftCorner<3, 3>() = skew(Eigen::Vector3d(p.tau.head<3>()));  // tau_pin = R0^T tau0's force
+  Cq.topLeftCorner<3, 3>() = skew(w_b) * skew(v_b);
+  Cu.topLeftCorner<3, 3>() = -skew(v_b);
+  Cu.block<3, 3>(0, 3) = skew(w_b) * R0.transpose();
+  K.block<3, 3>(3, 0) = -R0 * skew(Eigen::Vector3d(y.head<3>()));
+  report("dudot/dq",
+         relative_difference(T.transpose() * (data.ddq_dq * T + data.ddq_dv * Vq + Minv * Tq + Cq) + K, dq));
+  report("dudot/du", relative_difference(T.transpose() * (data.ddq_dv * T + Cu), du));
+  report("dudot/dtau", relative_difference(T.transpose() * Minv * T, dudot));
+}
+
 /// spart and Pinocchio on one state: the same poses, H, C u, inverse and forward dynamics, and
 /// end-effector velocity. Bound: 1e-12 relative. Measured (bound set to 0, before the hot-path
 /// changes of issue 8): at most 3.9e-15 over every chain and model of the bench, 5e-16 for poses;
@@ -209,6 +265,7 @@ void check_agreement(const ModelXd& m, const Converted& c, const State& s, const
   Eigen::MatrixXd Minv = data.Minv;
   Minv.triangularView<Eigen::StrictlyLower>() = Minv.transpose();
   report("H^-1", relative_difference(T * Hinv * T.transpose(), Minv));
+  check_derivatives(m, c, s, p, report);
   // end-effector (last body's CoM) velocity through each library's Jacobian
   const auto last = static_cast<std::size_t>(nl);
   Matrix6<double> J0;
@@ -281,6 +338,14 @@ void add_scalar(std::vector<Case>& cases, const CaseInfo& info, const Converted&
   add("id", [](B& b) { benchmark::DoNotOptimize(pin::rnea(b.model, b.data, b.q, b.v, b.a).data()); });
   add("fd", [](B& b) { benchmark::DoNotOptimize(pin::aba(b.model, b.data, b.q, b.v, b.tau).data()); });
   add("inverse_inertia", [](B& b) { benchmark::DoNotOptimize(pin::computeMinverse(b.model, b.data, b.q).data()); });
+  add("id_derivatives", [](B& b) {
+    pin::computeRNEADerivatives(b.model, b.data, b.q, b.v, b.a);
+    benchmark::DoNotOptimize(b.data.dtau_dq.data());
+  });
+  add("fd_derivatives", [](B& b) {
+    pin::computeABADerivatives(b.model, b.data, b.q, b.v, b.tau);
+    benchmark::DoNotOptimize(b.data.ddq_dq.data());
+  });
 }
 
 }  // namespace
