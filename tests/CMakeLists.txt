@@ -57,7 +57,7 @@ gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 # the plant loop's library (asserts and sanitizers stay on; at -O0 the Eigen code is some 20
 # times slower and these tests took about 170 CPU-s of the sanitized run; docs/testing.md).
 set(spart_closed_loop_sources control/controllers_test.cpp control/dynamic_controllers_test.cpp
-  simulation/rk4_test.cpp dynamics/conservation_test.cpp)
+  simulation/rk4_test.cpp simulation/step_linearization_test.cpp dynamics/conservation_test.cpp)
 add_executable(spart_closed_loop_tests ${spart_closed_loop_sources})
 set_source_files_properties(${spart_closed_loop_sources} PROPERTIES UNITY_GROUP closed_loop)
 set_target_properties(spart_closed_loop_tests PROPERTIES UNITY_BUILD ${SPART_TEST_UNITY_BUILD} UNITY_BUILD_MODE GROUP)

@@ -37,6 +37,7 @@
 #include "spart/model/validate.hpp"
 #include "spart/simulation/floating_base_plant.hpp"
 #include "spart/simulation/rk4.hpp"
+#include "spart/simulation/step_linearization.hpp"
 #include "spart/spatial.hpp"
 #include "spart/trigonometry.hpp"
 #include "spart/version.hpp"

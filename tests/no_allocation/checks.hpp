@@ -175,6 +175,10 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   typename spart::StraightPath<Scalar, N, NB>::State path_start(nq), path_end(nq);
   path_start.joint_positions = qm;
 
+  spart::StepLinearizationData<Scalar, N, NB> linearization_work(model);
+  typename spart::FloatingBasePlant<Scalar, N, NB>::State x_next(nq);
+  Eigen::Matrix<Scalar, spart::state_tangent_size(N), spart::state_tangent_size(N)> A(12 + 2 * nq, 12 + 2 * nq);
+  Eigen::Matrix<Scalar, spart::state_tangent_size(N), spart::add_size(N, 6)> B(12 + 2 * nq, 6 + nq);
   NoAllocation guard;
   spart::update_kinematics(model, kin, R0, r0, qm, u0, um);
   spart::composite_inertias(model, kin, dyn);
@@ -201,6 +205,10 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = controllers.computed.base_force().allFinite() && ok;
   // simulation: a held-force step and one with forces recomputed at every stage
   ok = plant.step(model, x, Scalar(0.001), forces) && ok;
+  ok = plant.step_semi_implicit_euler(model, x, Scalar(0.001), forces) && ok;
+  ok = spart::linearize_step(model, linearization_work, x, Scalar(0.01), forces, spart::StepIntegrator::rk4, x_next, A, B) && ok;
+  ok = spart::linearize_step(model, linearization_work, x, Scalar(0.01), forces, spart::StepIntegrator::semi_implicit_euler,
+                             x_next, A, B) && ok;
   ok = plant.step(model, x, Scalar(0), Scalar(0.001), forces,
                   [](auto&, auto&, const auto& s, Scalar, auto& f) { f.joints = -s.joint_rates; }) && ok;
   ok = x.joint_positions.allFinite() && ok;

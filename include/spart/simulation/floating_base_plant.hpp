@@ -46,13 +46,28 @@ class FloatingBasePlant {
   using Forces = GeneralizedForces<Scalar, N, NB>;
 
   explicit FloatingBasePlant(const Model<Scalar, N, NB>& model)
-      : kin_(model), dyn_(model), rk4_(model.num_coordinates()) {}
+      : kin_(model), dyn_(model), rk4_(model.num_coordinates()), rate_(model.num_coordinates()) {}
 
   /// One step of length h with the forces held over it (zero-order hold, as a digital
   /// controller applies them).
   bool step(const Model<Scalar, N, NB>& model, State& x, Scalar h, const Forces& forces) noexcept {
     bool ok = true;
     rk4_.step(x, Scalar(0), h, [&](const State& s, Scalar, Rate& r) { ok = rate(model, s, forces, r) && ok; });
+    return ok;
+  }
+
+  /// One semi-implicit (symplectic) Euler step of length h with the forces held, as MPC codes
+  /// discretize: u+ = u + h FD(x), then r0+ = r0 + h r0dot+, qm+ = qm + h um+ and the attitude
+  /// turned by h w0+ in the base frame (R0+ = R0 exp([h w0+ x])). First order; one forward
+  /// dynamics per step. Returns false as step() does.
+  bool step_semi_implicit_euler(const Model<Scalar, N, NB>& model, State& x, Scalar h, const Forces& forces) noexcept {
+    const bool ok = rate(model, x, forces, rate_);
+    x.base_velocity += h * rate_.base_acceleration;
+    x.joint_rates += h * rate_.joint_accelerations;
+    x.base_position += h * x.base_velocity.template tail<3>();
+    x.joint_positions += h * x.joint_rates;
+    x.base_attitude.normalize();
+    x.base_attitude = x.base_attitude * detail::rotation_quaternion(Vector3<Scalar>(h * x.base_velocity.template head<3>()));
     return ok;
   }
 
@@ -98,6 +113,7 @@ class FloatingBasePlant {
   KinematicsData<Scalar, N, NB> kin_;
   DynamicsData<Scalar, N, NB> dyn_;
   RungeKutta4<Scalar, N> rk4_;
+  Rate rate_;
 };
 
 }  // namespace spart

@@ -45,6 +45,17 @@ struct FloatingBaseRate {
       : joint_rates(VectorN<Scalar, N>::Zero(n)), joint_accelerations(VectorN<Scalar, N>::Zero(n)) {}
 };
 
+namespace detail {
+/// The unit quaternion of the rotation vector phi (angle |phi| about phi / |phi|).
+template <class Scalar>
+Eigen::Quaternion<Scalar> rotation_quaternion(const Vector3<Scalar>& phi) noexcept {
+  using std::sqrt;
+  const Scalar angle = sqrt(phi.squaredNorm());
+  if (!(angle > Scalar(0))) return Eigen::Quaternion<Scalar>::Identity();
+  return Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(angle, phi / angle));
+}
+}  // namespace detail
+
 /// One classical RK4 step x(t) -> x(t + h) of x' = f(x, t), with f given by
 /// rate(const FloatingBaseState&, Scalar t, FloatingBaseRate&). Each stage moves the attitude
 /// quaternion along q' = q (0, omega0) / 2 and renormalizes it, so R0 stays a rotation to

@@ -1,0 +1,168 @@
+// The linearization of one plant step (linearize_step) against the step itself: x_next is the
+// plant's, and A, B against central finite differences of FloatingBasePlant::step and
+// step_semi_implicit_euler in the state's tangent coordinates; at rest in free flight the
+// momenta are conserved (left eigenvectors of A with eigenvalue 1, every eigenvalue 1).
+#include "../support/dynamics_cases.hpp"
+
+#include <Eigen/Eigenvalues>
+
+namespace spart::test::step_linearization {
+namespace {
+
+using PlantX = FloatingBasePlant<double, Dynamic, Dynamic>;
+using StateX = PlantX::State;
+using ForcesX = PlantX::Forces;
+
+StateX plant_state(const State& s) {
+  StateX x(static_cast<int>(s.qm.size()));
+  x.base_attitude = Eigen::Quaterniond(s.R0);
+  x.base_position = s.r0;
+  x.joint_positions = s.qm;
+  x.base_velocity = s.u0;
+  x.joint_rates = s.um;
+  return x;
+}
+ForcesX plant_forces(const ModelXd& model, const State& s) {
+  ForcesX f(model);
+  f.base = s.tau0;
+  f.joints = s.taum;
+  f.base_wrench = s.wF0;
+  f.link_wrenches = s.wFm;
+  return f;
+}
+
+/// x moved by the tangent increment d = [dtheta; dr0; dqm; du0; dum].
+StateX moved(const StateX& x, const Eigen::VectorXd& d) {
+  const Eigen::Index n = x.joint_positions.size();
+  StateX y = x;
+  y.base_attitude = x.base_attitude * detail::rotation_quaternion(Eigen::Vector3d(d.head<3>()));
+  y.base_position += d.segment<3>(3);
+  y.joint_positions += d.segment(6, n);
+  y.base_velocity += d.segment<6>(6 + n);
+  y.joint_rates += d.tail(n);
+  return y;
+}
+/// The tangent increment from `from` to `to` (the attitude's: the rotation vector of R_from^T R_to).
+Eigen::VectorXd difference(const StateX& to, const StateX& from) {
+  const Eigen::Index n = to.joint_positions.size();
+  const Eigen::AngleAxisd turn(Eigen::Matrix3d(from.base_rotation().transpose() * to.base_rotation()));
+  Eigen::VectorXd d(12 + 2 * n);
+  d << turn.angle() * turn.axis(), to.base_position - from.base_position,
+      to.joint_positions - from.joint_positions, to.base_velocity - from.base_velocity, to.joint_rates - from.joint_rates;
+  return d;
+}
+
+StateX stepped(const ModelXd& model, StateX x, double h, const ForcesX& f, StepIntegrator integrator) {
+  PlantX plant(model);
+  if (integrator == StepIntegrator::rk4) EXPECT_TRUE(plant.step(model, x, h, f));
+  else EXPECT_TRUE(plant.step_semi_implicit_euler(model, x, h, f));
+  return x;
+}
+
+double max_abs(const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); }
+
+// Central differences of the step with increment 1e-5: truncation ~1e-10 and rounding
+// eps |x| / 1e-5 ~ 1e-11 relative to the largest entry (entries of order 1 for h = 0.05 s: A is
+// near the identity). Measured worst: 6.8e-10. 1e-7 still fails on any wrong stage term (a
+// stage's weight or step off changes entries by O(h)).
+constexpr double kIncrement = 1e-5;
+constexpr double kFiniteDifferenceRel = 1e-7;
+constexpr double kStep = 0.05;
+
+void expect_matches_finite_differences(const DynamicsCase& dc, StepIntegrator integrator, const std::string& what) {
+  const ModelXd& model = dc.model;
+  const StateX x = plant_state(dc.state);
+  const ForcesX f = plant_forces(model, dc.state);
+  StepLinearizationData<double, Dynamic, Dynamic> work(model);
+  StateX x_next(model.num_coordinates());
+  Eigen::MatrixXd A, B;
+  ASSERT_TRUE(linearize_step(model, work, x, kStep, f, integrator, x_next, A, B)) << what;
+  // x_next is the plant's step, operation for operation
+  const StateX reference = stepped(model, x, kStep, f, integrator);
+  EXPECT_LT(max_abs(difference(x_next, reference)), 1e-14) << what;
+  const Eigen::Index nx = A.rows(), nu = B.cols();
+  Eigen::MatrixXd A_fd(nx, nx), B_fd(nx, nu);
+  for (Eigen::Index k = 0; k < nx; ++k) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(nx);
+    e(k) = kIncrement;
+    A_fd.col(k) = (difference(stepped(model, moved(x, e), kStep, f, integrator), reference) -
+                   difference(stepped(model, moved(x, -e), kStep, f, integrator), reference)) / (2 * kIncrement);
+  }
+  for (Eigen::Index k = 0; k < nu; ++k) {
+    ForcesX plus = f, minus = f;
+    if (k < 6) plus.base(k) += kIncrement, minus.base(k) -= kIncrement;
+    else plus.joints(k - 6) += kIncrement, minus.joints(k - 6) -= kIncrement;
+    B_fd.col(k) = (difference(stepped(model, x, kStep, plus, integrator), reference) -
+                   difference(stepped(model, x, kStep, minus, integrator), reference)) / (2 * kIncrement);
+  }
+  EXPECT_LT(max_abs(A - A_fd) / std::max(1.0, max_abs(A_fd)), kFiniteDifferenceRel) << what << "\n" << A - A_fd;
+  EXPECT_LT(max_abs(B - B_fd) / std::max(1.0, max_abs(B_fd)), kFiniteDifferenceRel) << what << "\n" << B - B_fd;
+}
+
+TEST(StepLinearization, Rk4AgainstFiniteDifferencesOfTheStep) {
+  for (const DynamicsCase& dc : dynamics_cases()) expect_matches_finite_differences(dc, StepIntegrator::rk4, dc.label + " rk4");
+}
+
+TEST(StepLinearization, SemiImplicitEulerAgainstFiniteDifferencesOfTheStep) {
+  for (const DynamicsCase& dc : dynamics_cases())
+    expect_matches_finite_differences(dc, StepIntegrator::semi_implicit_euler, dc.label + " euler");
+}
+
+TEST(StepLinearization, FreeFloatingAtRestConservesMomentum) {
+  // At rest with no force nothing accelerates: every eigenvalue of A is 1, and the momenta
+  // [H0 H0m] u (the base rows of H u) are left eigenvectors, g A = g, through both integrators.
+  // A is the identity plus a nilpotent h-block, so the eigenvalues of the computed A are 1 to
+  // sqrt(round-off) ~ 1e-8; 1e-6.
+  for (const DynamicsCase& dc : dynamics_cases()) {
+    State s = dc.state;
+    s.u0.setZero(); s.um.setZero(); s.tau0.setZero(); s.taum.setZero(); s.wF0.setZero(); s.wFm.setZero();
+    const ModelXd& model = dc.model;
+    const Eigen::Index n = model.num_coordinates();
+    const Eigen::MatrixXd H = recursive_H(model, Motion{model, s}.now());
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(6, 12 + 2 * n);
+    g.rightCols(6 + n) = H.topRows(6);
+    for (StepIntegrator integrator : {StepIntegrator::rk4, StepIntegrator::semi_implicit_euler}) {
+      StepLinearizationData<double, Dynamic, Dynamic> work(model);
+      StateX x_next(static_cast<int>(n));
+      Eigen::MatrixXd A, B;
+      ASSERT_TRUE(linearize_step(model, work, plant_state(s), kStep, plant_forces(model, s), integrator, x_next, A, B));
+      EXPECT_LT(max_abs(g * A - g) / max_abs(g), 1e-12) << dc.label;
+      const Eigen::VectorXcd lambda = A.eigenvalues();
+      EXPECT_LT((lambda.array() - 1.0).abs().maxCoeff(), 1e-6) << dc.label;
+      EXPECT_GT(max_abs(B), 0.0) << dc.label;
+    }
+  }
+}
+
+TEST(StepLinearization, FixedSizeNpsArmEqualsRuntimeSized) {
+  const auto arm = nps_arm();
+  const ModelXd runtime = resize_model<Dynamic, Dynamic>(arm.model).value;
+  std::mt19937 rng(8);
+  const State s = random_state(rng, 4, 4);
+  FloatingBasePlant<double, 4>::State x;
+  x.base_attitude = Eigen::Quaterniond(s.R0);
+  x.base_position = s.r0;
+  x.joint_positions = s.qm;
+  x.base_velocity = s.u0;
+  x.joint_rates = s.um;
+  FloatingBasePlant<double, 4>::Forces f;
+  f.base = s.tau0;
+  f.joints = s.taum;
+  StepLinearizationData<double, 4> work;
+  FloatingBasePlant<double, 4>::State x_next;
+  Eigen::Matrix<double, 20, 20> A;
+  Eigen::Matrix<double, 20, 10> B;
+  ASSERT_TRUE(linearize_step(arm.model, work, x, 0.05, f, StepIntegrator::rk4, x_next, A, B));
+  StepLinearizationData<double, Dynamic, Dynamic> work_x(runtime);
+  StateX x_next_x(4);
+  Eigen::MatrixXd A_x, B_x;
+  ForcesX f_x(runtime);
+  f_x.base = s.tau0;
+  f_x.joints = s.taum;
+  ASSERT_TRUE(linearize_step(runtime, work_x, plant_state(s), 0.05, f_x, StepIntegrator::rk4, x_next_x, A_x, B_x));
+  SPART_EXPECT_NEAR_REL(Eigen::MatrixXd(A), A_x, 1e-12, "A");
+  SPART_EXPECT_NEAR_REL(Eigen::MatrixXd(B), B_x, 1e-12, "B");
+}
+
+}  // namespace
+}  // namespace spart::test::step_linearization
