@@ -1,6 +1,7 @@
 // spart: the command line (docs/cli.md).
 //   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
 //   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
+//   spart linearize MODEL --state STATE.json --dt H [--integrator rk4|euler]  x_next, A, B of one step
 //   spart codegen MODEL --name NAME -o FILE.hpp      a header that builds the fixed-size model
 //   spart bench [--model FILE] [--filter RE] [--json|--csv]  timings (docs/performance.md)
 // MODEL is a URDF file (.urdf, docs/urdf.md) or a SPART robot struct as JSON (the layout of
@@ -154,6 +155,29 @@ int info(const std::string& model_path, const spart::io::UrdfOptions& options, b
   return finish_output();
 }
 
+/// The state file in SPART's names (a message on stderr and false when it cannot be used).
+bool read_state(const std::string& state_path, const spart::ModelXd& model, spart::io::Inputs& inputs) {
+  std::ifstream in(state_path);
+  if (!in) {
+    std::fprintf(stderr, "spart: %s: cannot read the state\n", state_path.c_str());
+    return false;
+  }
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e999)
+    std::fprintf(stderr, "spart: %s: not valid JSON: %s\n", state_path.c_str(), e.what());
+    return false;
+  }
+  const auto read = spart::io::inputs_from_json(state, model);
+  if (!read.ok()) {
+    std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), read.error.c_str());
+    return false;
+  }
+  inputs = read.value;
+  return true;
+}
+
 int eval(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path,
          const std::vector<std::string>& what) {
   for (const std::string& key : what)  // a usage error, found before any input is read
@@ -163,27 +187,29 @@ int eval(const std::string& model_path, const spart::io::UrdfOptions& options, c
     }
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
-  std::ifstream in(state_path);
-  if (!in) {
-    std::fprintf(stderr, "spart: %s: cannot read the state\n", state_path.c_str());
-    return kBadInput;
-  }
-  nlohmann::json state;
-  try {
-    state = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e999)
-    std::fprintf(stderr, "spart: %s: not valid JSON: %s\n", state_path.c_str(), e.what());
-    return kBadInput;
-  }
-  const auto inputs = spart::io::inputs_from_json(state, named.model);
-  if (!inputs.ok()) {
-    std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), inputs.error.c_str());
-    return kBadInput;
-  }
-  const auto out = spart::io::outputs_to_json(spart::io::evaluate(named.model, inputs.value), what);
+  spart::io::Inputs inputs;
+  if (!read_state(state_path, named.model, inputs)) return kBadInput;
+  const auto out = spart::io::outputs_to_json(spart::io::evaluate(named.model, inputs), what);
   if (!out.ok()) {
     std::fprintf(stderr, "spart: --what: %s\n", out.error.c_str());
     return 2;
+  }
+  std::cout << out.value.dump() << "\n";
+  return finish_output();
+}
+
+int linearize(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path, double h,
+              const std::string& integrator) {
+  spart::io::NamedModel named;
+  if (!load_model(model_path, options, named)) return kBadInput;
+  spart::io::Inputs inputs;
+  if (!read_state(state_path, named.model, inputs)) return kBadInput;
+  const auto out = spart::io::linearize_to_json(named.model, inputs, h,
+                                                integrator == "euler" ? spart::StepIntegrator::semi_implicit_euler
+                                                                      : spart::StepIntegrator::rk4);
+  if (!out.ok()) {
+    std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), out.error.c_str());
+    return kBadInput;
   }
   std::cout << out.value.dump() << "\n";
   return finish_output();
@@ -265,6 +291,19 @@ int main(int argc, char** argv) {
   mass_property_flags(eval_cmd, urdf.strict_mass_properties);
   eval_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
+  double dt = 0;
+  std::string integrator = "rk4";
+  CLI::App* linearize_cmd = app.add_subcommand(
+      "linearize", "one plant step with the state's forces held, and its linearization A, B, as JSON");
+  linearize_cmd->add_option("MODEL", model, model_help)->required();
+  linearize_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um tau0 taum wF0 wFm)")->required();
+  linearize_cmd->add_option("--dt", dt, "step length (s)")->required()->check(CLI::PositiveNumber);
+  linearize_cmd->add_option("--integrator", integrator, "rk4 (the plant's step) or euler (semi-implicit)")
+      ->check(CLI::IsMember({"rk4", "euler"}))
+      ->capture_default_str();
+  mass_property_flags(linearize_cmd, urdf.strict_mass_properties);
+  linearize_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
+
   std::string name, output;
   CLI::App* codegen_cmd =
       app.add_subcommand("codegen", "write a C++ header that builds the fixed-size model (no parsing at run time)");
@@ -305,6 +344,7 @@ int main(int argc, char** argv) {
   try {
     if (info_cmd->parsed()) return info(model, urdf, json);
     if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
+    if (linearize_cmd->parsed()) return linearize(model, urdf, state, dt, integrator);
 #ifdef SPART_HAVE_BENCH
     if (bench_cmd->parsed()) {
       if (json && bench_csv) {

@@ -154,4 +154,37 @@ Loaded<nlohmann::json> outputs_to_json(const Outputs& outputs, const std::vector
   return result;
 }
 
+Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& s, double h, StepIntegrator integrator) {
+  const int n = model.num_coordinates();
+  FloatingBaseState<double, Dynamic> x(n), x_next(n);
+  x.base_attitude = Eigen::Quaterniond(s.R0);
+  x.base_position = s.r0;
+  x.joint_positions = s.qm;
+  x.base_velocity = s.u0;
+  x.joint_rates = s.um;
+  GeneralizedForces<double, Dynamic, Dynamic> forces(model);
+  forces.base = s.tau0;
+  forces.joints = s.taum;
+  forces.base_wrench = s.wF0;
+  forces.link_wrenches = s.wFm;
+  StepLinearizationData<double, Dynamic, Dynamic> work(model);
+  Eigen::MatrixXd A, B;
+  Loaded<nlohmann::json> result;
+  if (!linearize_step(model, work, x, h, forces, integrator, x_next, A, B)) {
+    result.error = "forward dynamics failed during the step (a joint that moves no inertia, or a non-finite result)";
+    return result;
+  }
+  nlohmann::json next = nlohmann::json::object();
+  next["R0"] = matrix_json(x_next.base_rotation());
+  next["r0"] = matrix_json(x_next.base_position);
+  next["qm"] = matrix_json(x_next.joint_positions);
+  next["u0"] = matrix_json(x_next.base_velocity);
+  next["um"] = matrix_json(x_next.joint_rates);
+  result.value = nlohmann::json::object();
+  result.value["x_next"] = std::move(next);
+  result.value["A"] = matrix_json(A);
+  result.value["B"] = matrix_json(B);
+  return result;
+}
+
 }  // namespace spart::io

@@ -151,6 +151,57 @@ TEST(SpartEval, DerivativesKeys) {
   EXPECT_LT((matrix(out["dudot_du"]) - du).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, du.cwiseAbs().maxCoeff()));
 }
 
+TEST(SpartLinearize, OneStepAndItsLinearization) {
+  // x_next in the state file's layout (it reads back as a state), A (12 + 2n square) and B
+  // (12 + 2n x 6 + n). For semi-implicit Euler the velocities after the step are u + h FD(x),
+  // with FD from spart eval on the same state: an independent check of the evaluation point and
+  // of the forces held (round-off only; a wrong force or step is off by O(h)).
+  const std::string model = reference_file("SC_3DoF");
+  const std::string state = write_temp("lin.json", R"({"qm": [0.1, -0.4, 0.3], "u0": [0.1, 0, 0.2, 0, 0.1, 0],
+      "um": [0.2, -0.1, 0.3], "taum": [0.5, -0.2, 0.1], "tau0": [0, 0, 0.1, 0.2, 0, 0], "u0dot": [1, 2, 3, 4, 5, 6]})");
+  const ProgramRun e = spart("eval '" + model + "' --state '" + state + "' --what u0dot_FD,umdot_FD");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const nlohmann::json fd = nlohmann::json::parse(e.out);
+  for (const char* integrator : {"rk4", "euler"}) {
+    const ProgramRun r = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --integrator " + integrator);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json out = nlohmann::json::parse(r.out);
+    EXPECT_EQ(matrix(out["A"]).rows(), 18);
+    EXPECT_EQ(matrix(out["A"]).cols(), 18);
+    EXPECT_EQ(matrix(out["B"]).rows(), 18);
+    EXPECT_EQ(matrix(out["B"]).cols(), 9);
+    const std::string next = write_temp(std::string("next_") + integrator + ".json", out["x_next"].dump());
+    EXPECT_EQ(spart("eval '" + model + "' --state '" + next + "' --what r_com").status, 0) << integrator;
+    if (std::string(integrator) == "euler") {
+      const Eigen::VectorXd u0 = matrix(out["x_next"]["u0"]), um = matrix(out["x_next"]["um"]);
+      Eigen::VectorXd u0_expected(6), um_expected(3);
+      u0_expected << 0.1, 0, 0.2, 0, 0.1, 0;
+      um_expected << 0.2, -0.1, 0.3;
+      u0_expected += 0.05 * matrix(fd["u0dot_FD"]);
+      um_expected += 0.05 * matrix(fd["umdot_FD"]);
+      EXPECT_LT((u0 - u0_expected).cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_LT((um - um_expected).cwiseAbs().maxCoeff(), 1e-14);
+    }
+  }
+  // the default integrator is the plant's RK4
+  const ProgramRun d = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05");
+  const ProgramRun k = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --integrator rk4");
+  EXPECT_EQ(d.out, k.out);
+}
+
+TEST(SpartLinearize, BadInputAndUsage) {
+  const std::string model = reference_file("SC_3DoF");
+  const std::string good = write_temp("lin_good.json", R"({"qm": [0.1, 0.2, 0.3]})");
+  const std::string bad = write_temp("lin_bad.json", R"({"qm": [0.1, 0.2]})");
+  const ProgramRun r = spart("linearize '" + model + "' --state '" + bad + "' --dt 0.1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("'qm' has 2 rows"), std::string::npos) << r.err;
+  EXPECT_EQ(spart("linearize '" + model + "' --state '" + good + "'").status, 2);  // no --dt
+  EXPECT_EQ(spart("linearize '" + model + "' --state '" + good + "' --dt -0.1").status, 2);
+  EXPECT_EQ(spart("linearize '" + model + "' --state '" + good + "' --dt 0.1 --integrator rk2").status, 2);
+  EXPECT_EQ(spart("linearize '" + model + "' --state /nonexistent.json --dt 0.1").status, 1);
+}
+
 TEST(SpartEval, BadStatesAreRefusedNamingTheInput) {
   const std::string model = reference_file("SC_3DoF");  // 3 coordinates, 5 links
   const std::pair<const char*, const char*> cases[] = {
