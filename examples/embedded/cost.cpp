@@ -92,6 +92,59 @@ bool measure(const char* name, unsigned char* storage) {
 
 alignas(spart::embedded::ControlLoop<Scalar, 7>) unsigned char storage[sizeof(spart::embedded::ControlLoop<Scalar, 7>)];
 
+/// The workspaces and outputs of the derivatives (tens of KiB: static storage, not the stack).
+template <int N>
+struct DerivativeWork {
+  static constexpr int NX = spart::state_tangent_size(N);
+  spart::InverseInertiaData<Scalar, N> inverse;
+  spart::DerivativesData<Scalar, N> derivatives;
+  spart::StepLinearizationData<Scalar, N> linearization;
+  spart::JointSpaceMatrix<Scalar, N> Hinv, dq, du, dx;
+  Eigen::Matrix<Scalar, NX, NX> A;
+  Eigen::Matrix<Scalar, NX, 6 + N> B;
+  typename spart::FloatingBasePlant<Scalar, N>::State x_next;
+  typename spart::FloatingBasePlant<Scalar, N>::Forces forces;
+};
+alignas(DerivativeWork<7>) unsigned char derivative_storage[sizeof(DerivativeWork<7>)];
+
+/// H^-1, the inverse- and forward-dynamics derivatives and the RK4 step's linearization.
+template <int N>
+bool measure_derivatives(const char* name, unsigned char* storage) {
+  using Loop = spart::embedded::ControlLoop<Scalar, N>;
+  auto* loop = new (storage) Loop(setup<N>());
+  for (int k = 0; k < 20; ++k) loop->step();
+  auto* w = new (derivative_storage) DerivativeWork<N>();
+  const auto& model = loop->model();
+  auto& kin = loop->kinematics();
+  auto& dyn = loop->dynamics();
+  const auto& x = loop->state();
+  const spart::Vector6<Scalar> tau0 = spart::Vector6<Scalar>::Zero(), wF0 = tau0;
+  const spart::VectorN<Scalar, N> taum = spart::VectorN<Scalar, N>::Constant(Scalar(0.5));
+  const spart::Matrix6N<Scalar, N> wFm = spart::Matrix6N<Scalar, N>::Zero();
+  const spart::Vector6<Scalar> u0dot = spart::Vector6<Scalar>::Constant(Scalar(0.1));
+  const spart::VectorN<Scalar, N> qddot = spart::VectorN<Scalar, N>::Constant(Scalar(0.2));
+  w->forces.joints = taum;
+  spart::update_kinematics(model, kin, x.base_rotation(), x.base_position, x.joint_positions, x.base_velocity,
+                           x.joint_rates);
+  bool ok = true;
+  const long hinv = count([&] { ok = spart::inverse_generalized_inertia(model, kin, dyn, w->inverse, w->Hinv) && ok; });
+  const long id = count([&] {
+    spart::inverse_dynamics_derivatives(model, kin, dyn, w->derivatives, u0dot, qddot, wF0, wFm, w->dq, w->du, w->dx);
+  });
+  const long fd = count([&] {
+    ok = spart::forward_dynamics_derivatives(model, kin, dyn, w->derivatives, tau0, taum, wF0, wFm, w->dq, w->du, w->dx) && ok;
+  });
+  const Scalar h = loop->control_period() / Scalar(10);
+  const long linearize = count([&] {
+    ok = spart::linearize_step(model, w->linearization, x, h, w->forces, spart::StepIntegrator::rk4, w->x_next, w->A, w->B) &&
+         ok;
+  });
+  spart::embedded::Text t;
+  (t << "| " << name << " | " << (sizeof(Scalar) == 4 ? "float" : "double") << " | " << hinv << " | " << id << " | " << fd
+     << " | " << linearize << " |").print();
+  return ok && w->A.allFinite() && loop->report().ok;
+}
+
 }  // namespace
 
 extern "C" int controller_main() {
@@ -112,7 +165,10 @@ extern "C" int controller_main() {
   (t << "| arm | scalar | kinematics + velocities | forward dynamics | inverse dynamics | H | control step | plant step (RK4) | control period with 10 plant steps |").print();
   const bool ok4 = measure<4>("NPS arm, 4 joints", storage);
   const bool ok7 = measure<7>("7-joint arm", storage);
-  if (!ok4 || !ok7 || !counts_ok) {
+  (t << "| arm | scalar | H^-1 | ID derivatives | FD derivatives | linearized plant step (RK4) |").print();
+  const bool ok4d = measure_derivatives<4>("NPS arm, 4 joints", storage);
+  const bool ok7d = measure_derivatives<7>("7-joint arm", storage);
+  if (!ok4 || !ok7 || !ok4d || !ok7d || !counts_ok) {
     (t << "a loop failed or a count could have wrapped: the figures are not valid").print();
     return 1;
   }

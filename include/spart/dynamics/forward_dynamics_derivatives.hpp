@@ -43,15 +43,22 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   Matrix6<Scalar> W0;
   ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
   ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-  if constexpr (N == Dynamic) {
-    // coefficient-based: Eigen's blocked product of runtime-sized matrices would take its
-    // workspace from the heap
-    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
-    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
-  } else {
-    // fixed sizes: the blocked product keeps its workspace on the stack (docs/performance.md)
+#ifdef EIGEN_VECTORIZE
+  constexpr bool blocked = N != Dynamic;
+#else
+  constexpr bool blocked = false;
+#endif
+  if constexpr (blocked) {
+    // fixed sizes with SIMD: Eigen's blocked product, its workspace on the stack
+    // (docs/performance.md)
     dudot_dq.noalias() = -(dudot_dtau * work.dtau_dq);
     dudot_du.noalias() = -(dudot_dtau * work.dtau_du);
+  } else {
+    // coefficient-based: for runtime sizes the blocked product would take its workspace from
+    // the heap, and its code refers to malloc even for fixed sizes (a link error in an image
+    // without a heap, Cortex-M); without SIMD it would not be faster
+    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
+    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
   }
   return ok;
 }
