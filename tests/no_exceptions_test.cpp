@@ -120,6 +120,19 @@ int main() {
     if (!plant.step(arm.model, state, 0.001, forces)) return 15;
   plant.update(arm.model, state);
   if ((spart::linear_momentum(arm.model, plant.kinematics()) - p_start).norm() > 1e-10 * p_start.norm()) return 16;
+  // the step's linearization (both integrators) and the semi-implicit Euler step itself
+  spart::StepLinearizationData<double, 4> linearization(arm.model);
+  spart::FloatingBasePlant<double, 4>::State next;
+  Eigen::Matrix<double, 20, 20> A;
+  Eigen::Matrix<double, 20, 10> B;
+  if (!spart::linearize_step(arm.model, linearization, state, 0.01, forces, spart::StepIntegrator::rk4, next, A, B) ||
+      !A.allFinite() || !B.allFinite())
+    return 22;
+  if (!spart::linearize_step(arm.model, linearization, state, 0.01, forces, spart::StepIntegrator::semi_implicit_euler, next,
+                             A, B) ||
+      !plant.step_semi_implicit_euler(arm.model, state, 0.01, forces) ||
+      (next.joint_positions - state.joint_positions).cwiseAbs().maxCoeff() > 1e-15)
+    return 23;
   // analysis: manipulability at the plant's last state, and a straight path from it
   spart::ManipulabilityOptions<double> mo;
   mo.body = 4;

@@ -134,7 +134,7 @@ bool measure_derivatives(const char* name, unsigned char* storage) {
   const long fd = count([&] {
     ok = spart::forward_dynamics_derivatives(model, kin, dyn, w->derivatives, tau0, taum, wF0, wFm, w->dq, w->du, w->dx) && ok;
   });
-  const Scalar h = loop->control_period() / Scalar(10);
+  const Scalar h = loop->control_period() / Scalar(Loop::plant_steps_per_control);
   const long linearize = count([&] {
     ok = spart::linearize_step(model, w->linearization, x, h, w->forces, spart::StepIntegrator::rk4, w->x_next, w->A, w->B) &&
          ok;

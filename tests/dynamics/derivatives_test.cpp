@@ -287,8 +287,8 @@ TEST(ForwardDynamicsDerivatives, AgainstAutoDiff) {
 }
 
 TEST(ForwardDynamicsDerivatives, FloatingBaseDropsTheBaseForceColumns) {
-  // tau0 = 0 and not an input: udot depends on taum through H^-1's last n columns only, and
-  // the q and u derivatives are those of the flying base at tau0 = 0.
+  // tau0 = 0 and not an input: udot's dependence on taum is H^-1's last n columns (checked
+  // here against central differences in taum alone, at tau0 = 0).
   for (const DynamicsCase& dc : dynamics_cases()) {
     DynamicsCase floating = dc;
     floating.state.tau0.setZero();
@@ -303,6 +303,34 @@ TEST(ForwardDynamicsDerivatives, FloatingBaseDropsTheBaseForceColumns) {
       dtaum.col(k) = (udot_at(floating, 0 * e, u, tau + e) - udot_at(floating, 0 * e, u, tau - e)) / (2 * kStep);
     }
     EXPECT_LT(max_abs(d.dtau.rightCols(nq) - dtaum) / std::max(1.0, max_abs(dtaum)), kForwardFiniteDifferenceRel) << dc.label;
+  }
+}
+
+TEST(ForwardDynamicsDerivatives, CoordinatesOutOfBodyOrder) {
+  // Coordinates numbered backwards take H^-1's column-by-column route after forward dynamics:
+  // the derivatives are those of body order, permuted (rows and columns of the joints).
+  std::mt19937 rng(23);
+  for (const std::vector<int>& parents : {std::vector<int>{0, 1, 2, 3, 4}, std::vector<int>{0, 1, 2, 3, 2, 5, 6, 3}}) {
+    const ModelXd forward = random_tree(parents, rng, JointMix::mixed);
+    ModelXd backward = forward;
+    const int nq = forward.num_coordinates();
+    for (int i = 1; i <= backward.num_links(); ++i)
+      if (forward.body(i).coordinate >= 0) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
+    backward.record_shapes();
+    ASSERT_TRUE(validate(backward).ok());
+    const State s = random_state(rng, nq, forward.num_links());
+    State s_backward = s;
+    s_backward.qm = s.qm.reverse();
+    s_backward.um = s.um.reverse();
+    s_backward.umdot = s.umdot.reverse();
+    s_backward.taum = s.taum.reverse();
+    const FdDerivatives in_order = fd_derivatives(DynamicsCase{"forward", forward, s});
+    const FdDerivatives reversed = fd_derivatives(DynamicsCase{"backward", backward, s_backward});
+    Eigen::PermutationMatrix<Eigen::Dynamic> reverse(6 + nq);
+    for (int i = 0; i < 6 + nq; ++i) reverse.indices()(i) = i < 6 ? i : 6 + nq - 1 - (i - 6);
+    SPART_EXPECT_NEAR_REL(reversed.dq, Eigen::MatrixXd(reverse.transpose() * in_order.dq * reverse), kSolveRel, "dq");
+    SPART_EXPECT_NEAR_REL(reversed.du, Eigen::MatrixXd(reverse.transpose() * in_order.du * reverse), kSolveRel, "du");
+    SPART_EXPECT_NEAR_REL(reversed.dtau, Eigen::MatrixXd(reverse.transpose() * in_order.dtau * reverse), kSolveRel, "dtau");
   }
 }
 
@@ -340,6 +368,7 @@ TEST(ForwardDynamicsDerivatives, FixedSizeEqualsRuntimeSized) {
     const ModelXd m = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
     const State s = random_state(rng, m.num_coordinates(), m.num_links());
     if (std::string(t.name) == "serial7") expect_fixed_size_matches<7, 7>(m, s, t.name);
+    if (std::string(t.name) == "serial_with_fixed_joints") expect_fixed_size_matches<4, 6>(m, s, t.name);
   }
 }
 

@@ -1,7 +1,7 @@
 // The linearization of one plant step (linearize_step) against the step itself: x_next is the
 // plant's, and A, B against central finite differences of FloatingBasePlant::step and
-// step_semi_implicit_euler in the state's tangent coordinates; at rest in free flight the
-// momenta are conserved (left eigenvectors of A with eigenvalue 1, every eigenvalue 1).
+// step_semi_implicit_euler in the state's tangent coordinates; in free flight the momenta are
+// conserved through A (grad p(x+) A = grad p(x)), and at rest every eigenvalue of A is 1.
 #include "../support/dynamics_cases.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -108,11 +108,11 @@ TEST(StepLinearization, SemiImplicitEulerAgainstFiniteDifferencesOfTheStep) {
     expect_matches_finite_differences(dc, StepIntegrator::semi_implicit_euler, dc.label + " euler");
 }
 
-TEST(StepLinearization, FreeFloatingAtRestConservesMomentum) {
-  // At rest with no force nothing accelerates: every eigenvalue of A is 1, and the momenta
-  // [H0 H0m] u (the base rows of H u) are left eigenvectors, g A = g, through both integrators.
-  // A is the identity plus a nilpotent h-block, so the eigenvalues of the computed A are 1 to
-  // sqrt(round-off) ~ 1e-8; 1e-6.
+TEST(StepLinearization, FreeFloatingAtRestHasUnitEigenvalues) {
+  // At rest with no force nothing accelerates and the configuration moves with u only:
+  // A = [1, h X; 0, 1] for both integrators, every eigenvalue 1, and the momenta [H0 H0m] u
+  // (the base rows of H u) left eigenvectors, g A = g. A structural check (it holds for any
+  // dynamics with those zeros); the moving state below checks the momenta for real.
   for (const DynamicsCase& dc : dynamics_cases()) {
     State s = dc.state;
     s.u0.setZero(); s.um.setZero(); s.tau0.setZero(); s.taum.setZero(); s.wF0.setZero(); s.wFm.setZero();
@@ -131,6 +131,45 @@ TEST(StepLinearization, FreeFloatingAtRestConservesMomentum) {
       EXPECT_LT((lambda.array() - 1.0).abs().maxCoeff(), 1e-6) << dc.label;
       EXPECT_GT(max_abs(B), 0.0) << dc.label;
     }
+  }
+}
+
+/// Linear momentum and angular momentum about the inertial origin of a plant state.
+Eigen::Matrix<double, 6, 1> momenta(const ModelXd& model, const StateX& x) {
+  Data kin(model);
+  update_kinematics(model, kin, x.base_rotation(), x.base_position, x.joint_positions, x.base_velocity, x.joint_rates);
+  Eigen::Matrix<double, 6, 1> m;
+  m << linear_momentum(model, kin), angular_momentum(model, kin, Eigen::Vector3d::Zero());
+  return m;
+}
+/// Their gradient in the state's tangent coordinates, by central differences.
+Eigen::MatrixXd momenta_gradient(const ModelXd& model, const StateX& x) {
+  const Eigen::Index nx = 12 + 2 * x.joint_positions.size();
+  Eigen::MatrixXd G(6, nx);
+  for (Eigen::Index k = 0; k < nx; ++k) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(nx);
+    e(k) = kIncrement;
+    G.col(k) = (momenta(model, moved(x, e)) - momenta(model, moved(x, -e))) / (2 * kIncrement);
+  }
+  return G;
+}
+
+TEST(StepLinearization, Rk4KeepsTheMomentaOfAMovingFreeFlight) {
+  // In free flight (no force, no load) the momenta p(x) are conserved, so p(x+(x)) = p(x) up to
+  // RK4's local error, and differentiating: grad p(x+) A = grad p(x). With h = 0.05 s and rates
+  // of order 1 rad/s that error is O(h^5) times derivatives of the motion: measured worst 3.7e-6
+  // of the largest gradient entry. A stage weighted wrong gives 4e-3 and more: 3e-5 between.
+  for (const DynamicsCase& dc : dynamics_cases()) {
+    State s = dc.state;
+    s.tau0.setZero(); s.taum.setZero(); s.wF0.setZero(); s.wFm.setZero();
+    const ModelXd& model = dc.model;
+    const StateX x = plant_state(s);
+    StepLinearizationData<double, Dynamic, Dynamic> work(model);
+    StateX x_next(model.num_coordinates());
+    Eigen::MatrixXd A, B;
+    ASSERT_TRUE(linearize_step(model, work, x, kStep, plant_forces(model, s), StepIntegrator::rk4, x_next, A, B));
+    const Eigen::MatrixXd G = momenta_gradient(model, x);
+    EXPECT_LT(max_abs(momenta_gradient(model, x_next) * A - G) / max_abs(G), 3e-5) << dc.label;
   }
 }
 

@@ -17,7 +17,9 @@ namespace spart {
 /// A floating base (tau0 = 0, not an input) is the same call with tau0 = 0: its dudot/dtaum is
 /// the last n columns of dudot_dtau.
 /// Writes udot into work.udot, the inverse-dynamics derivatives into work.dtau_dq, work.dtau_du
-/// and H into work.inertia_matrix, and fills kin.twist_rate and dyn. Needs update_kinematics.
+/// and H into work.inertia_matrix, the twist rates at udot into kin.twist_rate, and into dyn
+/// forward dynamics' articulated inertias and inverse dynamics' joint wrenches (dyn.wrench).
+/// Needs update_kinematics.
 /// Returns false when forward dynamics or H^-1 fails (a joint that moves no inertia, a
 /// non-finite result); the outputs are then unreliable. Dynamic outputs are resized if needed.
 template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
@@ -27,8 +29,11 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
   const int nq = model.num_coordinates(), nu = 6 + nq;
-  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic) dudot_dq.derived().resize(nu, nu);
-  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic) dudot_du.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
+    dudot_dq.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic || detail::Plain<DU>::ColsAtCompileTime == Dynamic)
+    dudot_du.derived().resize(nu, nu);
+  eigen_assert(dudot_dq.rows() == nu && dudot_dq.cols() == nu && dudot_du.rows() == nu && dudot_du.cols() == nu);
   bool ok;
   {
     auto umdot = detail::joint_part<N>(work.udot, nq);
@@ -51,8 +56,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   if constexpr (blocked) {
     // fixed sizes with SIMD: Eigen's blocked product, its workspace on the stack
     // (docs/performance.md)
-    dudot_dq.noalias() = -(dudot_dtau * work.dtau_dq);
-    dudot_du.noalias() = -(dudot_dtau * work.dtau_du);
+    dudot_dq.noalias() = (-dudot_dtau) * work.dtau_dq;  // (the sign folds into the product)
+    dudot_du.noalias() = (-dudot_dtau) * work.dtau_du;
   } else {
     // coefficient-based: for runtime sizes the blocked product would take its workspace from
     // the heap, and its code refers to malloc even for fixed sizes (a link error in an image

@@ -76,7 +76,8 @@ struct SubtreeWrenchRates {
 /// subtree's wrench changes by M Psi_ddot + B Psi_dot - E omega_j, with M, B, E the subtree sums.
 /// Entry (i, j), j on i's path to the base: s_i . (that, summed over i's subtree); j below i:
 /// s_i . (j's subtree change + s_j x* F_j) (F_j: the wrench j's joint transmits). The velocity
-/// columns are alike (docs/dynamics.md, "Derivatives"). O(n) per body, then O(depth) per entry.
+/// columns are alike (docs/dynamics.md, "Derivatives"). O(n) per body, then a few 6-vector
+/// products per entry along each joint's path: O(n depth).
 /// Also writes tau into work.tau, the twist rates into kin.twist_rate and dyn as inverse_dynamics
 /// does. Needs update_kinematics. Non-finite input propagates to the outputs. Dynamic outputs
 /// are resized if needed.
@@ -87,10 +88,14 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
   const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
-  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic) dtau_dq.derived().resize(nu, nu);
-  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic) dtau_du.derived().resize(nu, nu);
-  if constexpr (detail::Plain<DH>::RowsAtCompileTime == Dynamic) dtau_dudot.derived().resize(nu, nu);
-  eigen_assert(dtau_dq.rows() == nu && dtau_du.rows() == nu && dtau_dudot.rows() == nu);
+  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
+    dtau_dq.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic || detail::Plain<DU>::ColsAtCompileTime == Dynamic)
+    dtau_du.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DH>::RowsAtCompileTime == Dynamic || detail::Plain<DH>::ColsAtCompileTime == Dynamic)
+    dtau_dudot.derived().resize(nu, nu);
+  eigen_assert(dtau_dq.rows() == nu && dtau_dq.cols() == nu && dtau_du.rows() == nu && dtau_du.cols() == nu &&
+               dtau_dudot.rows() == nu && dtau_dudot.cols() == nu);
   eigen_assert(static_cast<int>(work.twist.size()) == nb && work.tau.size() == nu);
   {
     auto taum = detail::joint_part<N>(work.tau, nq);

@@ -61,12 +61,12 @@ class FloatingBasePlant {
   /// turned by h w0+ in the base frame (R0+ = R0 exp([h w0+ x])). First order; one forward
   /// dynamics per step. Returns false as step() does.
   bool step_semi_implicit_euler(const Model<Scalar, N, NB>& model, State& x, Scalar h, const Forces& forces) noexcept {
+    x.base_attitude.normalize();  // as RungeKutta4::step: the dynamics see a rotation
     const bool ok = rate(model, x, forces, rate_);
     x.base_velocity += h * rate_.base_acceleration;
     x.joint_rates += h * rate_.joint_accelerations;
     x.base_position += h * x.base_velocity.template tail<3>();
     x.joint_positions += h * x.joint_rates;
-    x.base_attitude.normalize();
     x.base_attitude = x.base_attitude * detail::rotation_quaternion(Vector3<Scalar>(h * x.base_velocity.template head<3>()));
     return ok;
   }

@@ -179,7 +179,8 @@ void advance_jacobian(const Eigen::Quaternion<Scalar>& p, Scalar h, const DQ& at
 /// outputs are resized if needed.
 template <class Scalar, int N, int NB, class DA, class DB>
 bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Scalar, N, NB>& w,
-                    const FloatingBaseState<Scalar, N>& x, Scalar h, const GeneralizedForces<Scalar, N, NB>& forces,
+                    const FloatingBaseState<Scalar, N>& x, typename Model<Scalar, N, NB>::Scalar h,
+                    const GeneralizedForces<Scalar, N, NB>& forces,
                     StepIntegrator integrator, FloatingBaseState<Scalar, N>& x_next, DA&& A, DB&& B) noexcept {
   const int n = model.num_coordinates(), nx = 12 + 2 * n, nu = 6 + n;
   if constexpr (detail::Plain<DA>::RowsAtCompileTime == Dynamic) A.derived().resize(nx, nx);
@@ -226,7 +227,7 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
     A.template topRows<3>().noalias() = Jr.lazyProduct(w.velocity_s.template topRows<3>().leftCols(nx));
     A.template topLeftCorner<3, 3>() += turn_back;
     B.template topRows<3>().noalias() = Jr.lazyProduct(w.velocity_s.template topRows<3>().rightCols(nu));
-    return ok && x_next.base_velocity.allFinite();
+    return ok && x_next.base_velocity.allFinite() && x_next.joint_rates.allFinite();
   }
   // RK4, stage by stage as RungeKutta4::step; each stage's Jacobian from the one before
   w.attitude_rate_sum.setZero();
