@@ -109,9 +109,9 @@ alignas(DerivativeWork<7>) unsigned char derivative_storage[sizeof(DerivativeWor
 
 /// H^-1, the inverse- and forward-dynamics derivatives and the RK4 step's linearization.
 template <int N>
-bool measure_derivatives(const char* name, unsigned char* storage) {
+bool measure_derivatives(const char* name, unsigned char* loop_storage) {
   using Loop = spart::embedded::ControlLoop<Scalar, N>;
-  auto* loop = new (storage) Loop(setup<N>());
+  auto* loop = new (loop_storage) Loop(setup<N>());
   for (int k = 0; k < 20; ++k) loop->step();
   auto* w = new (derivative_storage) DerivativeWork<N>();
   const auto& model = loop->model();
