@@ -261,8 +261,8 @@ Eigen::MatrixXd fd_jacobian_by_autodiff(const DynamicsCase& dc) {
 // AutoDiffScalar carries exact first derivatives through the same operations, so the two
 // routes differ by rounding only: in inverse dynamics a few eps times the entries' size
 // (measured worst 1e-15 relative to the largest entry), in forward dynamics cond(H) eps as for
-// the solves above (measured 1e-14). 1e-10 bounds both with a wide margin.
-constexpr double kAutoDiffRel = 1e-10;
+// the solves above (worst case 2.8e4 x 2.2e-16 = 6e-12; measured 1e-14): kSolveRel's 1e-11.
+constexpr double kAutoDiffRel = kSolveRel;
 
 TEST(InverseDynamicsDerivatives, AgainstAutoDiff) {
   for (const DynamicsCase& dc : dynamics_cases()) {

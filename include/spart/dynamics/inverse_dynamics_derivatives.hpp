@@ -139,7 +139,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     work.load_moment[k] = skew(Vector3<Scalar>(load.template head<3>()));
     work.load_moment[k].noalias() += f * c.transpose();
     work.load_moment[k].diagonal().array() -= c.dot(f);
-    work.load_force[k] = load.template tail<3>();
+    work.load_force[k] = f;
   }
   // 2. inward: subtree sums (all about the one point o)
   for (int i = nb - 1; i > 0; --i) {
