@@ -9,12 +9,20 @@ target_link_libraries(spart_nps_fss PUBLIC spart::spart PRIVATE spart_warnings)
 # Its 10^4-step loop runs at -O1 in Debug builds, so the sanitized test suite stays quick
 # (asserts and sanitizers stay on; -O0 makes the Eigen code ~20x slower).
 target_compile_options(spart_nps_fss PRIVATE $<$<CONFIG:Debug>:-O1>)
+# The flying-base hold and recovery under an LQR designed from the linearized plant step, against
+# computed torque (docs/control.md): a library the test reuses, and its program.
+add_library(spart_lqr_recovery STATIC lqr/recovery.cpp)
+target_include_directories(spart_lqr_recovery PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lqr)
+target_link_libraries(spart_lqr_recovery PUBLIC spart::spart PRIVATE spart_warnings)
+target_compile_options(spart_lqr_recovery PRIVATE $<$<CONFIG:Debug>:-O1>)  # as spart_nps_fss
 find_package(CLI11 2 CONFIG)
 if(CLI11_FOUND)
   add_executable(spart-nps-fss nps_fss/main.cpp)
   target_link_libraries(spart-nps-fss PRIVATE spart_nps_fss CLI11::CLI11 spart_warnings)
+  add_executable(spart-lqr lqr/main.cpp)
+  target_link_libraries(spart-lqr PRIVATE spart_lqr_recovery CLI11::CLI11 spart_warnings)
 else()
-  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss and spart-analysis are not built")
+  message(STATUS "spart: CLI11 not found (Debian: libcli11-dev), spart-nps-fss, spart-lqr and spart-analysis are not built")
 endif()
 
 # The analysis program and the embedded loops' host references: OFF in the sanitizer preset,
