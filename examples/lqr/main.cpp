@@ -14,10 +14,10 @@
 namespace {
 
 using spart::lqr_recovery::Method;
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
 void write_header(std::FILE* f) {
-  std::fputs("time,controller,base_x,base_y,base_yaw,q1,q2,q3,q4,base_wz,base_vx,base_vy,qd1,qd2,qd3,qd4,"
+  std::fputs("time,controller,base_x,base_y,q1,q2,q3,q4,base_wz,base_vx,base_vy,qd1,qd2,qd3,qd4,"
              "wheel_torque,force_x,force_y,tau1,tau2,tau3,tau4,yaw_error,ee_error_x,ee_error_y,"
              "joint_error1,joint_error2,joint_error3,joint_error4,push_x,push_y\n",
              f);
@@ -26,12 +26,12 @@ void write_header(std::FILE* f) {
 void write_row(std::FILE* f, Method m, const spart::lqr_recovery::Sample& s) {
   std::fprintf(f, "%.6f,%s", s.time, spart::lqr_recovery::name(m));
   const auto put = [&](double v) { std::fprintf(f, ",%.10g", v); };
-  const spart::lqr_recovery::PlanarState e = spart::lqr_recovery::planar_error(s.state, s.state.joint_positions);
-  put(s.state.base_position.x());
-  put(s.state.base_position.y());
-  put(e(0));
-  for (int i = 0; i < 4; ++i) put(s.state.joint_positions(i));
-  for (int i = 7; i < 14; ++i) put(e(i));  // base yaw rate, velocity, joint rates
+  const auto& x = s.state;
+  put(x.base_position.x());
+  put(x.base_position.y());
+  for (int i = 0; i < 4; ++i) put(x.joint_positions(i));
+  for (int i = 2; i < 5; ++i) put(x.base_velocity(i));  // yaw rate, velocity x, y
+  for (int i = 0; i < 4; ++i) put(x.joint_rates(i));
   for (int i = 0; i < 7; ++i) put(s.input(i));
   put(s.yaw_error);
   put(s.end_effector_error.x());
@@ -70,9 +70,9 @@ void print_table(const spart::lqr_recovery::Options& o, const std::vector<Method
       std::printf("%16.2f", s.settling_time);
   std::printf("\n");
   row("peak base error [mm]", [](const S& s) { return s.peak_base_error * 1e3; }, "%16.2f");
-  row("peak base yaw error [deg]", [](const S& s) { return s.peak_yaw_error * kDeg; }, "%16.3f");
+  row("peak base yaw error [deg]", [](const S& s) { return s.peak_yaw_error * kDegPerRad; }, "%16.3f");
   row("peak end-effector error [mm]", [](const S& s) { return s.peak_end_effector_error * 1e3; }, "%16.2f");
-  row("peak joint error [deg]", [](const S& s) { return s.peak_joint_error * kDeg; }, "%16.3f");
+  row("peak joint error [deg]", [](const S& s) { return s.peak_joint_error * kDegPerRad; }, "%16.3f");
   row("peak thruster force [N]", [](const S& s) { return s.peak_force; }, "%16.3f");
   row("peak wheel torque [N m]", [](const S& s) { return s.peak_wheel; }, "%16.3f");
   row("peak joint torque [N m]", [](const S& s) { return s.peak_joint_torque; }, "%16.3f");
@@ -80,7 +80,7 @@ void print_table(const spart::lqr_recovery::Options& o, const std::vector<Method
   row("thruster impulse [N s]", [](const S& s) { return s.thruster_impulse; }, "%16.3f");
   row("out of plane", [](const S& s) { return s.out_of_plane; }, "%16.1e");
   std::printf("  settled: base and end-effector within %.2g mm, yaw and joints within %.2g deg, to the end\n",
-              o.settle_position * 1e3, o.settle_angle * kDeg);
+              o.settle_position * 1e3, o.settle_angle * kDegPerRad);
 }
 
 }  // namespace
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   app.add_option("--push-time", o.disturbance_time, "when the push begins [s]")->capture_default_str();
   app.add_option("--pulse", o.pulse_time, "how long the push lasts [s]")->capture_default_str();
   app.add_option("--controller", controller, "which controllers to run")
-      ->check(CLI::IsMember({"both", "lqr", "computed-torque"}))
+      ->check(CLI::IsMember({"both", "lqr", "computed_torque"}))
       ->capture_default_str();
   app.add_option("--max-force", o.max_force, "thruster force limit per axis [N]")->capture_default_str();
   app.add_option("--max-wheel", o.max_wheel, "reaction-wheel torque limit [N m]")->capture_default_str();
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<Method> methods;
-  if (controller != "computed-torque") methods.push_back(Method::lqr);
+  if (controller != "computed_torque") methods.push_back(Method::lqr);
   if (controller != "lqr") methods.push_back(Method::computed_torque);
 
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, std::fclose);
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
               o.impulse.y(), o.pulse_time * 1e3, o.disturbance_time);
   std::printf("  run             %.1f s: plant at %g Hz, controllers at %g Hz\n", o.duration, o.plant_rate,
               o.control_rate);
-  if (controller != "computed-torque") {
+  if (controller != "computed_torque") {
     const spart::lqr_recovery::Design d = spart::lqr_recovery::design(o);
     if (!d.ok) {
       std::fprintf(stderr, "spart-lqr: %s\n", d.error.c_str());

@@ -24,7 +24,16 @@ using FullB = Eigen::Matrix<double, kFullStates, kFullInputs>;
 constexpr std::array<int, kStates> kStateIndex{2, 3, 4, 6, 7, 8, 9, 12, 13, 14, 16, 17, 18, 19};
 constexpr std::array<int, kInputs> kInputIndex{2, 3, 4, 6, 7, 8, 9};
 
+constexpr int kTipBody = 4;  // the end-effector's link; its wrench is column kTipBody - 1
+
 long steps_of(double seconds, double rate) { return std::lround(seconds * rate); }
+
+/// The rotation vector of a base attitude (its log, in the base frame): the hold attitude is the
+/// identity, so this is dtheta of the tangent (docs/dynamics.md).
+Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q) {
+  const Eigen::AngleAxisd turn(q.normalized());
+  return turn.angle() * turn.axis();
+}
 
 /// Largest entry of M outside the planar rows and columns' block pattern (planar rows, other
 /// columns, and other rows, planar columns).
@@ -48,7 +57,7 @@ struct Errors {
 Errors errors_of(const KinematicsData<double, 4, 4>& kin, const Eigen::Vector3d& tip_point,
                  const Eigen::Vector3d& tip_hold, const State& x, const Eigen::Vector4d& hold_joints) {
   const PlanarState e = planar_error(x, hold_joints);
-  return {e.segment<2>(1), (point_on_body(kin, 4, tip_point) - tip_hold).head<2>(), e(0), e.segment<4>(3)};
+  return {e.segment<2>(1), (point_on_body(kin, kTipBody, tip_point) - tip_hold).head<2>(), e(0), e.segment<4>(3)};
 }
 
 }  // namespace
@@ -59,6 +68,7 @@ std::string check(const Options& o) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(o.duration)) return "duration must be a positive number of seconds";
   if (!positive(o.plant_rate) || !positive(o.control_rate)) return "rates must be positive (Hz)";
+  if (o.duration * o.plant_rate > 1e9) return "more than 1e9 plant steps: shorten the run or lower the plant rate";
   if (o.control_rate > o.plant_rate) return "the control rate cannot exceed the plant rate";
   const double ratio = o.plant_rate / o.control_rate;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
@@ -86,10 +96,8 @@ std::string check(const Options& o) {
 }
 
 PlanarState planar_error(const State& x, const Eigen::Vector4d& hold_joints) {
-  // The hold attitude is the identity: dtheta = log(R0), in the base frame (docs/dynamics.md).
-  const Eigen::AngleAxisd turn(x.base_attitude.normalized());
   PlanarState e;
-  e << turn.angle() * turn.axis().z(), x.base_position.head<2>(), x.joint_positions - hold_joints,
+  e << rotation_vector(x.base_attitude).z(), x.base_position.head<2>(), x.joint_positions - hold_joints,
       x.base_velocity.segment<3>(2), x.joint_rates;
   return e;
 }
@@ -102,7 +110,8 @@ Design design(const Options& o) {
   }
   const auto arm = nps_arm();
   // One plant step linearized at the hold state (at rest, no forces: x+ = x), then composed over
-  // the control period: x_{k+1} = A1 x_k + B1 tau with tau held, so A = A1^m, B = sum A1^j B1.
+  // the control period: x_{k+1} = A1 x_k + B1 tau with tau held, so A = A1^m and
+  // B = sum over j = 0 .. m-1 of A1^j B1.
   StepLinearizationData<double, 4, 4> work(arm.model);
   State hold, next;
   hold.joint_positions = o.hold_joints;
@@ -118,6 +127,10 @@ Design design(const Options& o) {
   }
   d.out_of_plane_coupling = std::max(cross_coupling(A, kStateIndex, kStateIndex), cross_coupling(B, kStateIndex, kInputIndex)) /
                             std::max(A.cwiseAbs().maxCoeff(), B.cwiseAbs().maxCoeff());
+  if (!(d.out_of_plane_coupling <= 1e-12)) {  // zero for the planar arm; else the planar blocks are not the plant
+    d.error = "the linearization couples the plane with the out-of-plane motion";
+    return d;
+  }
   for (int i = 0; i < kStates; ++i) {
     for (int j = 0; j < kStates; ++j) d.A(i, j) = A(kStateIndex[std::size_t(i)], kStateIndex[std::size_t(j)]);
     for (int j = 0; j < kInputs; ++j) d.B(i, j) = B(kStateIndex[std::size_t(i)], kInputIndex[std::size_t(j)]);
@@ -142,7 +155,7 @@ Design design(const Options& o) {
     next_P = (0.5 * (next_P + next_P.transpose())).eval();
     const double change = (next_P - d.P).cwiseAbs().maxCoeff();
     d.P = next_P;
-    if (change <= 1e-14 * d.P.cwiseAbs().maxCoeff()) break;
+    if (change <= 1e-12 * d.P.cwiseAbs().maxCoeff()) break;
   }
   if (d.iterations > kMaxIterations || !d.P.allFinite()) {
     d.error = "the Riccati iteration did not converge";
@@ -176,7 +189,7 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
   State x;
   x.joint_positions = o.hold_joints;
   plant.update(model, x);
-  const Eigen::Vector3d tip_hold = point_on_body(plant.kinematics(), 4, arm.end_effector.p);
+  const Eigen::Vector3d tip_hold = point_on_body(plant.kinematics(), kTipBody, arm.end_effector.p);
 
   ComputedTorqueOptions<double, 4> ct_options;
   ct_options.stiffness.setConstant(o.joint_stiffness);
@@ -220,9 +233,9 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
         // Base-reaction compensation with a PD on the base pose as its desired acceleration.
         update_kinematics(model, kin, x.base_rotation(), x.base_position, x.joint_positions, x.base_velocity,
                           x.joint_rates);
-        const Eigen::AngleAxisd turn(x.base_attitude.normalized());
         Vector6<double> base_acceleration;
-        base_acceleration << -o.base_stiffness * turn.angle() * turn.axis() - o.base_damping * x.base_velocity.head<3>(),
+        base_acceleration << -o.base_stiffness * rotation_vector(x.base_attitude) -
+                                 o.base_damping * x.base_velocity.head<3>(),
             -o.base_stiffness * x.base_position - o.base_damping * x.base_velocity.tail<3>();
         computed_torque.base_reaction(model, kin, dyn, base_acceleration, x.joint_positions, o.hold_joints,
                                       Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Vector6<double>::Zero(),
@@ -246,9 +259,9 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
       if (log) log(sample(t, errors_of(plant_kin, arm.end_effector.p, tip_hold, x, o.hold_joints)));
     }
     // The push: a force at the end-effector point, as a wrench [torque; force] at link 4's CoM.
-    const Eigen::Vector3d lever = point_on_body(plant_kin, 4, arm.end_effector.p) - plant_kin.r[4];
-    forces.link_wrenches.col(3) << (pushed ? Eigen::Vector3d(lever.cross(push_force)) : Eigen::Vector3d::Zero()),
-        (pushed ? push_force : Eigen::Vector3d::Zero());
+    const Eigen::Vector3d lever = point_on_body(plant_kin, kTipBody, arm.end_effector.p) - plant_kin.r[kTipBody];
+    const Eigen::Vector3d push = pushed ? push_force : Eigen::Vector3d::Zero();
+    forces.link_wrenches.col(kTipBody - 1) << lever.cross(push), push;
     if (!plant.step(model, x, h, forces) || !x.joint_positions.allFinite()) {
       sum.error = "plant dynamics failed at t = " + std::to_string(t) + " s";
       break;
@@ -264,7 +277,7 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
     sum.peak_joint_error = std::max(sum.peak_joint_error, err.joints.cwiseAbs().maxCoeff());
     sum.final_error = std::max({err.base.norm() / o.settle_position, err.end_effector.norm() / o.settle_position,
                                 std::abs(err.yaw) / o.settle_angle, err.joints.cwiseAbs().maxCoeff() / o.settle_angle});
-    if (sum.final_error > 1) last_outside = t_next;
+    if (!(sum.final_error <= 1)) last_outside = t_next;  // NaN counts as outside
     const Eigen::Vector3d tilt = x.base_attitude.toRotationMatrix().col(2) - Eigen::Vector3d::UnitZ();
     sum.out_of_plane = std::max({sum.out_of_plane, std::abs(x.base_position.z()), tilt.norm(),
                                  x.base_velocity.head<2>().cwiseAbs().maxCoeff(), std::abs(x.base_velocity(5))});

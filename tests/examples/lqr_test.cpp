@@ -5,13 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 namespace spart::lqr_recovery {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
 TEST(LqrRecovery, DesignSolvesTheRiccatiEquationAndStabilizes) {
   const Design d = design(Options{});
@@ -29,7 +30,7 @@ TEST(LqrRecovery, DesignSolvesTheRiccatiEquationAndStabilizes) {
   EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-10 * d.P.cwiseAbs().maxCoeff());
   EXPECT_LT((S * d.K - d.B.transpose() * d.P * d.A).cwiseAbs().maxCoeff(), 1e-10 * d.P.cwiseAbs().maxCoeff());
   EXPECT_LT((d.P - d.P.transpose()).cwiseAbs().maxCoeff(), 1e-12 * d.P.cwiseAbs().maxCoeff());
-  EXPECT_GT(d.P.llt().matrixL().toDenseMatrix().diagonal().minCoeff(), 0);  // positive definite
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<StateMatrix>(d.P).eigenvalues().minCoeff(), 0);  // positive definite
   // Stable, and not trivially so: the slowest mode decays in about a second (measured 0.9896
   // per 10 ms, time constant 0.96 s).
   EXPECT_LT(d.spectral_radius, 0.995);
@@ -53,7 +54,7 @@ TEST(LqrRecovery, DesignPredictsTheControlPeriodOfThePlant) {
     x.base_attitude = Eigen::Quaterniond(Eigen::AngleAxisd(eps * dx(0), Eigen::Vector3d::UnitZ()));
     x.base_position << eps * dx.segment<2>(1), 0;
     x.joint_positions = o.hold_joints + eps * dx.segment<4>(3);
-    x.base_velocity << 0, 0, eps * dx.segment<3>(7);
+    x.base_velocity << 0, 0, eps * dx.segment<3>(7), 0;
     x.joint_rates = eps * dx.tail<4>();
     FloatingBasePlant<double, 4> plant(arm.model);
     GeneralizedForces<double, 4, 4> forces;
@@ -71,11 +72,38 @@ TEST(LqrRecovery, DesignPredictsTheControlPeriodOfThePlant) {
   EXPECT_LT(e1 / e2, 4.5);
 }
 
+TEST(LqrRecovery, DesignPredictsTheInputsEffect) {
+  // B alone, one input at a time: from the hold at rest, held forces move the state by B tau plus
+  // terms of second order in tau (the velocities' quadratic terms and the inertia's change with
+  // the configuration moved), far below the first-order step at tau = 1e-3 (measured 1.2e-7 of it).
+  const Options o;
+  const Design d = design(o);
+  ASSERT_TRUE(d.ok) << d.error;
+  const auto arm = nps_arm();
+  double worst = 0;
+  for (int input = 0; input < kInputs; ++input) {
+    const double eps = 1e-3;
+    FloatingBaseState<double, 4> x;
+    x.joint_positions = o.hold_joints;
+    FloatingBasePlant<double, 4> plant(arm.model);
+    GeneralizedForces<double, 4, 4> forces;
+    PlanarInput tau = PlanarInput::Zero();
+    tau(input) = eps;
+    forces.base << 0, 0, tau.head<3>(), 0;
+    forces.joints = tau.tail<4>();
+    for (int k = 0; k < 10; ++k) EXPECT_TRUE(plant.step(arm.model, x, 1e-3, forces));
+    const PlanarState actual = planar_error(x, o.hold_joints), predicted = d.B * tau;
+    EXPECT_LT((actual - predicted).norm(), 1e-6 * predicted.norm()) << "input " << input;
+    worst = std::max(worst, (actual - predicted).norm() / predicted.norm());
+  }
+  std::printf("worst relative error of B tau: %.2e\n", worst);
+}
+
 void print(const char* label, const Summary& s) {
   std::printf("%s: settling %.2f s, peaks base %.3f mm yaw %.4f deg ee %.3f mm joint %.4f deg, force %.3f N, "
               "wheel %.3f N m, joints %.3f N m, saturated %.1f %%, impulse %.3f N s, final %.2f\n",
-              label, s.settling_time, s.peak_base_error * 1e3, s.peak_yaw_error / kDeg,
-              s.peak_end_effector_error * 1e3, s.peak_joint_error / kDeg, s.peak_force, s.peak_wheel,
+              label, s.settling_time, s.peak_base_error * 1e3, s.peak_yaw_error / kRadPerDeg,
+              s.peak_end_effector_error * 1e3, s.peak_joint_error / kRadPerDeg, s.peak_force, s.peak_wheel,
               s.peak_joint_torque, s.saturated * 100, s.thruster_impulse, s.final_error);
 }
 
@@ -151,7 +179,7 @@ TEST(LqrRecovery, RejectsUnusableOptions) {
   EXPECT_NE(check(o).find("weights"), std::string::npos);
   o = Options{};
   o.max_force = std::nan("");
-  EXPECT_NE(check(o).find("limits"), std::string::npos);
+  EXPECT_NE(check(o).find("actuator limits"), std::string::npos);
 }
 
 }  // namespace
