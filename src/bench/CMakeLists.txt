@@ -6,7 +6,7 @@ if(NOT benchmark_FOUND)
   return()
 endif()
 
-# What is compiled in at fixed sizes. Each (model, scalar) instantiates the nine algorithms
+# What is compiled in at fixed sizes. Each (model, scalar) instantiates every algorithm
 # (10-60 s of compile at -O3), so the release preset builds a small set (the sanitizer preset
 # none: SPART_BUILD_BENCH=OFF) and the bench preset (scripts/bench) the whole sweep.
 set(SPART_BENCH_CHAIN_SIZES 1 2 3 4 6 7 8 12 16 24 32 CACHE STRING "Chains timed at fixed sizes (double)")

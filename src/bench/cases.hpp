@@ -16,7 +16,7 @@ namespace spart::bench {
 /// or forces) and includes the kinematics it needs, as a controller's call would.
 template <class Scalar, int N, int NB>
 struct Workbench {
-  static constexpr int NU = add_size(N, 6);
+  static constexpr int NU = add_size(N, 6), NX = state_tangent_size(N);
   using ModelT = Model<Scalar, N, NB>;
   using VectorM = VectorN<Scalar, N>;
   using MatrixU = Eigen::Matrix<Scalar, NU, NU>;
@@ -28,6 +28,11 @@ struct Workbench {
   DenseDynamicsData<Scalar, N> dense;
   InverseInertiaData<Scalar, N, NB> inverse_work;
   DerivativesData<Scalar, N, NB> derivatives_work;
+  StepLinearizationData<Scalar, N, NB> step_work;
+  FloatingBaseState<Scalar, N> x, x_next;
+  GeneralizedForces<Scalar, N, NB> forces;
+  Eigen::Matrix<Scalar, NX, NX> A;
+  Eigen::Matrix<Scalar, NX, NU> B;
   Matrix3<Scalar> R0;
   Vector3<Scalar> r0;
   VectorM qm, um, umdot, taum, taum_out, umdot_out;
@@ -44,7 +49,9 @@ struct Workbench {
         dyn(make(m, static_cast<DynamicsData<Scalar, N, NB>*>(nullptr))),
         dense(make(m, static_cast<DenseDynamicsData<Scalar, N>*>(nullptr))),
         inverse_work(make(m, static_cast<InverseInertiaData<Scalar, N, NB>*>(nullptr))),
-        derivatives_work(make(m, static_cast<DerivativesData<Scalar, N, NB>*>(nullptr))) {
+        derivatives_work(make(m, static_cast<DerivativesData<Scalar, N, NB>*>(nullptr))),
+        step_work(make(m, static_cast<StepLinearizationData<Scalar, N, NB>*>(nullptr))),
+        forces(make(m, static_cast<GeneralizedForces<Scalar, N, NB>*>(nullptr))) {
     const int nq = m.num_coordinates(), nl = m.num_links();
     const auto cast = [](const Eigen::VectorXd& v) { return VectorM(v.cast<Scalar>()); };
     R0 = s.R0.cast<Scalar>();
@@ -67,6 +74,17 @@ struct Workbench {
     d_du.setZero(6 + nq, 6 + nq);
     d_dx.setZero(6 + nq, 6 + nq);
     Jm.setZero(6, nq);
+    x = FloatingBaseState<Scalar, N>(nq);
+    x.base_attitude = Eigen::Quaternion<Scalar>(R0);
+    x.base_position = r0;
+    x.joint_positions = qm;
+    x.base_velocity = u0;
+    x.joint_rates = um;
+    x_next = x;
+    forces.base = tau0;
+    forces.joints = taum;
+    A.setZero(12 + 2 * nq, 12 + 2 * nq);
+    B.setZero(12 + 2 * nq, 6 + nq);
     tip_body = nl;
     tip_offset = s.tip_offset.cast<Scalar>();
   }
@@ -122,6 +140,9 @@ struct Workbench {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
     return forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, d_dq, d_du, d_dx);
   }
+  bool linearize_rk4() noexcept {  // one plant step of 1 ms, the forces held
+    return linearize_step(model, step_work, x, Scalar(1e-3), forces, StepIntegrator::rk4, x_next, A, B);
+  }
   bool dense_forward_dynamics() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
     return forward_dynamics_cholesky(model, kin, dyn, dense, tau0, taum, wF0, wFm, u0dot_out, umdot_out);
@@ -144,7 +165,7 @@ Case::Body timed(std::shared_ptr<W> w, Call call, Out W::*... out) {
   };
 }
 
-/// The twelve algorithms of `spart bench` on one model (names: docs/performance.md).
+/// The thirteen algorithms of `spart bench` on one model (names: docs/performance.md).
 template <class Scalar, int N, int NB>
 void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scalar, N, NB>& model, const State& state) {
   using W = Workbench<Scalar, N, NB>;
@@ -171,6 +192,7 @@ void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scala
   add("fd_hsolve", timed(w, [](W& b) { benchmark::DoNotOptimize(b.dense_forward_dynamics()); }, &W::umdot_out));
   add("id_derivatives", timed(w, [](W& b) { b.id_derivatives(); }, &W::d_dq, &W::d_du));
   add("fd_derivatives", timed(w, [](W& b) { benchmark::DoNotOptimize(b.fd_derivatives()); }, &W::d_dq, &W::d_du));
+  add("linearize_rk4", timed(w, [](W& b) { benchmark::DoNotOptimize(b.linearize_rk4()); }, &W::A, &W::B));
 }
 
 }  // namespace spart::bench

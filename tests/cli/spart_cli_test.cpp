@@ -388,7 +388,8 @@ TEST(SpartBench, JsonSmokeRun) {
   ASSERT_TRUE(d.contains("machine") && d.contains("results") && d.contains("fits")) << r.out;
   EXPECT_FALSE(d["machine"]["cpu"].get<std::string>().empty());
   const std::vector<std::string> algos = {"kinematics", "velocities", "jacobian", "H", "C", "id", "id_floating", "fd",
-                                          "inverse_inertia", "fd_hsolve", "id_derivatives", "fd_derivatives"};
+                                          "inverse_inertia", "fd_hsolve", "id_derivatives", "fd_derivatives",
+                                          "linearize_rk4"};
   std::map<std::string, int> seen;  // model/path/scalar/algo
   for (const auto& x : d["results"]) {
     const std::string algo = x["algo"];
@@ -407,7 +408,7 @@ TEST(SpartBench, JsonSmokeRun) {
     EXPECT_EQ(seen["kuka_iiwa/dynamic/double/" + algo], 1) << algo;
     EXPECT_EQ(seen["kuka_iiwa/dynamic/float/" + algo], 1) << algo;
   }
-  EXPECT_EQ(d["results"].size(), 36u);
+  EXPECT_EQ(d["results"].size(), 39u);
   EXPECT_TRUE(d["fits"].empty());  // one chain size: no slope
 }
 
