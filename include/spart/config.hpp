@@ -68,6 +68,19 @@ SPART_ALWAYS_INLINE bool is_finite(const Scalar& x) noexcept {
   return d == d;
 }
 
+/// Whether a dense product of (6 + n)-sized matrices takes Eigen's blocked product: for fixed
+/// sizes with SIMD, where its workspace is on the stack. Otherwise the coefficient-based
+/// (lazy) product: for runtime sizes the blocked one would take its workspace from the heap,
+/// and its code refers to malloc even for fixed sizes (a link error in an image without a heap,
+/// Cortex-M); without SIMD it would not be faster (docs/performance.md).
+#ifdef EIGEN_VECTORIZE
+template <int N>
+inline constexpr bool blocked_products = N != Dynamic;
+#else
+template <int N>
+inline constexpr bool blocked_products = false;
+#endif
+
 template <class T, int Size>
 void resize_if_dynamic(Array<T, Size>& a, int n) {
   if constexpr (Size == Dynamic) a.resize(static_cast<std::size_t>(n));

@@ -1,4 +1,5 @@
-// No heap use in any call, fixed-size models in double: the NPS arm and a tree with fixed joints.
+// No heap use in any call, fixed-size models in double: the NPS arm, a tree with fixed joints,
+// and a 7-joint arm (from n = 7 the plant step's linearization takes Eigen's blocked product).
 #include "checks.hpp"
 
 #include <random>
@@ -20,6 +21,15 @@ TEST(NoAllocation, FixedSizeTreeWithFixedJoints) {
   const Eigen::Matrix<double, 5, 1> q = Eigen::Matrix<double, 5, 1>::Constant(0.3);
   EXPECT_EQ(run_kinematics(fixed.value, q, q, q), 0);
   EXPECT_EQ(run_dynamics(fixed.value, q, q, q), 0);
+}
+
+TEST(NoAllocation, FixedSizeSerial7) {
+  std::mt19937 rng(7);
+  const auto serial = resize_model<7, 7>(random_tree({0, 1, 2, 3, 4, 5, 6}, rng));
+  ASSERT_TRUE(serial.ok());
+  const Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Constant(0.3);
+  EXPECT_EQ(run_kinematics(serial.value, q, q, q), 0);
+  EXPECT_EQ(run_dynamics(serial.value, q, q, q), 0);
 }
 
 }  // namespace

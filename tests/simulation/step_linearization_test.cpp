@@ -173,27 +173,31 @@ TEST(StepLinearization, Rk4KeepsTheMomentaOfAMovingFreeFlight) {
   }
 }
 
-TEST(StepLinearization, FixedSizeNpsArmEqualsRuntimeSized) {
-  const auto arm = nps_arm();
-  const ModelXd runtime = resize_model<Dynamic, Dynamic>(arm.model).value;
-  std::mt19937 rng(8);
-  const State s = random_state(rng, 4, 4);
-  FloatingBasePlant<double, 4>::State x;
+/// The fixed-size instantiation of linearize_step against the runtime-sized one, for RK4: the
+/// same operations, except that from n = 7 the fixed size takes Eigen's blocked product for the
+/// stages' products (another summation order: round-off, 1e-12 of the largest entry).
+template <int N, int NB>
+void expect_fixed_equals_runtime(const Model<double, N, NB>& fixed, unsigned seed) {
+  const ModelXd runtime = resize_model<Dynamic, Dynamic>(fixed).value;
+  const int n = fixed.num_coordinates();
+  std::mt19937 rng(seed);
+  const State s = random_state(rng, n, fixed.num_links());
+  FloatingBaseState<double, N> x;
   x.base_attitude = Eigen::Quaterniond(s.R0);
   x.base_position = s.r0;
   x.joint_positions = s.qm;
   x.base_velocity = s.u0;
   x.joint_rates = s.um;
-  FloatingBasePlant<double, 4>::Forces f;
+  GeneralizedForces<double, N, NB> f;
   f.base = s.tau0;
   f.joints = s.taum;
-  StepLinearizationData<double, 4> work;
-  FloatingBasePlant<double, 4>::State x_next;
-  Eigen::Matrix<double, 20, 20> A;
-  Eigen::Matrix<double, 20, 10> B;
-  ASSERT_TRUE(linearize_step(arm.model, work, x, 0.05, f, StepIntegrator::rk4, x_next, A, B));
+  StepLinearizationData<double, N, NB> work;
+  FloatingBaseState<double, N> x_next;
+  Eigen::Matrix<double, state_tangent_size(N), state_tangent_size(N)> A;
+  Eigen::Matrix<double, state_tangent_size(N), N + 6> B;
+  ASSERT_TRUE(linearize_step(fixed, work, x, 0.05, f, StepIntegrator::rk4, x_next, A, B));
   StepLinearizationData<double, Dynamic, Dynamic> work_x(runtime);
-  StateX x_next_x(4);
+  StateX x_next_x(n);
   Eigen::MatrixXd A_x, B_x;
   ForcesX f_x(runtime);
   f_x.base = s.tau0;
@@ -201,6 +205,16 @@ TEST(StepLinearization, FixedSizeNpsArmEqualsRuntimeSized) {
   ASSERT_TRUE(linearize_step(runtime, work_x, plant_state(s), 0.05, f_x, StepIntegrator::rk4, x_next_x, A_x, B_x));
   SPART_EXPECT_NEAR_REL(Eigen::MatrixXd(A), A_x, 1e-12, "A");
   SPART_EXPECT_NEAR_REL(Eigen::MatrixXd(B), B_x, 1e-12, "B");
+  EXPECT_LT((x_next.joint_rates - x_next_x.joint_rates).norm(), 1e-12 * (1 + x_next_x.joint_rates.norm()));
+}
+
+TEST(StepLinearization, FixedSizeNpsArmEqualsRuntimeSized) { expect_fixed_equals_runtime(nps_arm().model, 8); }
+
+TEST(StepLinearization, FixedSizeSerial7EqualsRuntimeSized) {
+  std::mt19937 rng(17);
+  const auto serial = resize_model<7, 7>(random_tree({0, 1, 2, 3, 4, 5, 6}, rng));
+  ASSERT_TRUE(serial.ok());
+  expect_fixed_equals_runtime(serial.value, 9);
 }
 
 }  // namespace

@@ -48,20 +48,10 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   Matrix6<Scalar> W0;
   ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
   ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-#ifdef EIGEN_VECTORIZE
-  constexpr bool blocked = N != Dynamic;
-#else
-  constexpr bool blocked = false;
-#endif
-  if constexpr (blocked) {
-    // fixed sizes with SIMD: Eigen's blocked product, its workspace on the stack
-    // (docs/performance.md)
+  if constexpr (detail::blocked_products<N>) {
     dudot_dq.noalias() = (-dudot_dtau) * work.dtau_dq;  // (the sign folds into the product)
     dudot_du.noalias() = (-dudot_dtau) * work.dtau_du;
   } else {
-    // coefficient-based: for runtime sizes the blocked product would take its workspace from
-    // the heap, and its code refers to malloc even for fixed sizes (a link error in an image
-    // without a heap, Cortex-M); without SIMD it would not be faster
     dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
     dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
   }
