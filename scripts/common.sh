@@ -1,6 +1,6 @@
 # Shared by scripts/test and scripts/demo: install what is missing, configure, build.
 # Debian packages the build needs (Debian 12 names).
-SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libexpat1-dev libbenchmark-dev)
+SPART_PACKAGES=(cmake g++ ninja-build ccache libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libexpat1-dev libbenchmark-dev)
 
 # scripts/bench: Python's venv and pip for PyPI `pin` (Pinocchio's headers).
 SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
@@ -38,6 +38,54 @@ spart_install() {
     { echo "spart: apt-get install ${missing[*]} failed" >&2; return 1; }
 }
 
+# The compiler cache (docs/testing.md, "The compiler cache"): every build the scripts make compiles
+# through ccache, one cache per user that all clones share, outside the clone:
+# $CCACHE_DIR if set, else ${XDG_CACHE_HOME:-~/.cache}/spart/ccache. SPART_CCACHE=0 turns it off.
+# Paths under the clone's parent folder (the clone, and ../shared beside it) are hashed relative
+# to the build folder, so a clone in another folder hits the same entries; the compile folder is
+# not hashed (it only names the debug information's compile directory). spart_ccache_setup
+# exports the settings (nested configures, such as the package-consumer test's, see them) and sets
+# SPART_CMAKE_LAUNCHER, the launcher arguments for a configure.
+SPART_CCACHE_MAXSIZE=${SPART_CCACHE_MAXSIZE:-8G}
+spart_ccache_setup() {
+  if [ "${SPART_CCACHE:-1}" = 0 ] || ! command -v ccache >/dev/null; then
+    [ "${SPART_CCACHE:-1}" = 0 ] || echo "spart: ccache not found: compiling without the compiler cache" >&2
+    SPART_CMAKE_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER= -DCMAKE_CXX_COMPILER_LAUNCHER=)
+    unset CMAKE_C_COMPILER_LAUNCHER CMAKE_CXX_COMPILER_LAUNCHER
+    SPART_CCACHE=0
+    return 0
+  fi
+  local parent
+  parent=$(cd "$(spart_root)/.." && pwd)
+  [ "$parent" != / ] || parent=$(spart_root)
+  export CCACHE_DIR=${CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/spart/ccache}
+  export CCACHE_BASEDIR=$parent CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=$SPART_CCACHE_MAXSIZE
+  export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  SPART_CMAKE_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  SPART_CCACHE=1
+}
+
+# The cache's counters (hits, misses), to report a run's share: spart_ccache_counts prints
+# "hits misses" of the cache so far; spart_ccache_report START_HITS START_MISSES prints the run's.
+spart_ccache_counts() {
+  [ "${SPART_CCACHE:-0}" = 1 ] || { echo "0 0"; return 0; }
+  ccache --print-stats | awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
+    $1 == "cache_miss" { m += $2 } END { print h + 0, m + 0 }'
+}
+spart_ccache_report() {
+  [ "${SPART_CCACHE:-0}" = 1 ] || { echo "spart: compiler cache: off"; return 0; }
+  local hits misses size
+  read -r hits misses < <(spart_ccache_counts)
+  hits=$((hits - $1)) misses=$((misses - $2))
+  size=$(ccache --print-stats | awk -F'\t' '$1 == "cache_size_kibibyte" { printf "%.1f", $2 / 1048576 }')
+  if [ $((hits + misses)) -eq 0 ]; then
+    echo "spart: compiler cache: nothing compiled ($CCACHE_DIR: ${size} GiB, limit $CCACHE_MAXSIZE)"
+  else
+    echo "spart: compiler cache: $hits hits, $misses misses, hit rate $((100 * hits / (hits + misses))) %" \
+      "($CCACHE_DIR: ${size} GiB, limit $CCACHE_MAXSIZE)"
+  fi
+}
+
 # Configure and build a preset (default: release); further arguments name the only targets
 # to build (default: all of the preset's).
 spart_build() {
@@ -45,7 +93,7 @@ spart_build() {
   shift || true
   local targets=()
   [ $# -gt 0 ] && targets=(--target "$@")
-  cmake --preset "$preset" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
+  cmake --preset "$preset" "${SPART_CMAKE_LAUNCHER[@]}" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
   cmake --build --preset "$preset" -j "$(nproc)" "${targets[@]}" || { echo "spart: build ($preset) failed" >&2; return 1; }
 }
 

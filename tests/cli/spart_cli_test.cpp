@@ -1,6 +1,7 @@
 // The `spart` command line as a user runs it: `spart eval` on every SPART reference file's model
 // and inputs against the file's outputs (SPART's own values), `spart info`, and the exit status
 // and message of bad input and bad usage.
+#include "../support/paths.hpp"
 #include "../support/reference.hpp"
 #include "../support/scratch.hpp"
 #include "spart/version.hpp"
@@ -18,6 +19,9 @@
 #include <sstream>
 
 namespace spart::test::cli {  // named: the file shares a unity build with others
+
+std::string program_path();  // program_path.cpp
+
 namespace {
 
 struct ProgramRun {
@@ -35,7 +39,7 @@ std::string read_file(const std::filesystem::path& p) {
 /// Runs `spart ARGS` with stdout and stderr to files.
 ProgramRun spart(const std::string& args) {
   const auto& dir = scratch_dir();
-  const std::string command = std::string("'") + SPART_CLI + "' " + args + " > '" + (dir / "out").string() + "' 2> '" +
+  const std::string command = "'" + program_path() + "' " + args + " > '" + (dir / "out").string() + "' 2> '" +
                               (dir / "err").string() + "'";
   const int raw = std::system(command.c_str());
   ProgramRun r;
@@ -52,7 +56,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 std::string reference_file(const std::string& name) { return reference_dir() + "/" + name + ".json"; }
-std::string urdf_file(const std::string& name) { return std::string(SPART_TEST_DATA_DIR) + "/models/" + name + ".urdf"; }
+std::string urdf_file(const std::string& name) { return data_dir() + "/models/" + name + ".urdf"; }
 
 TEST(SpartEval, EveryReferenceStateMatchesSpart) {
   const std::vector<std::string> keys = {"RJ",  "RL",   "rJ",       "rL",       "e",    "g",    "t0",       "tL",
@@ -355,7 +359,7 @@ TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
   EXPECT_EQ(none.status, 1);
   EXPECT_NE(none.err.find("the model has no moving joint"), std::string::npos) << none.err;
   // A full disk on standard output is an error, not a silent success.
-  const int full = std::system((std::string("'") + SPART_CLI + "' codegen --quiet '" + urdf_file("SC_3DoF") +
+  const int full = std::system(("'" + program_path() + "' codegen --quiet '" + urdf_file("SC_3DoF") +
                                 "' --name chaser -o - > /dev/full 2> /dev/null").c_str());
   EXPECT_TRUE(WIFEXITED(full) && WEXITSTATUS(full) == 1) << full;
 }

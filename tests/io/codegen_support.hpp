@@ -2,6 +2,7 @@
 // comparison of every SPART quantity between fixed-size and runtime-sized algorithms.
 #pragma once
 
+#include "../support/paths.hpp"
 #include "../support/random_models.hpp"
 #include "../support/reference.hpp"
 #include "spart/io/evaluate.hpp"
@@ -12,7 +13,7 @@
 namespace spart::test::codegen {
 
 inline io::NamedModel runtime_model(const std::string& stem) {
-  auto loaded = io::model_from_urdf_file(std::string(SPART_TEST_DATA_DIR) + "/models/" + stem + ".urdf");
+  auto loaded = io::model_from_urdf_file(data_dir() + "/models/" + stem + ".urdf");
   EXPECT_TRUE(loaded.ok()) << loaded.error;
   return loaded.value;
 }

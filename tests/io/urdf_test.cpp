@@ -1,6 +1,7 @@
 // URDF import: SPART's own URDF models give SPART's robot structs (as urdf2robot built them
 // for the reference files) and SPART's numbers at every reference state; real-world forms
 // load; bad input gets a message naming the element, never a crash or a hang.
+#include "../support/paths.hpp"
 #include "../support/reference.hpp"
 #include "../support/scratch.hpp"
 #include "spart/io/evaluate.hpp"
@@ -20,7 +21,7 @@
 namespace spart::test::urdf {  // named: the file shares a unity build with others
 namespace {
 
-std::string model_path(const std::string& name) { return std::string(SPART_TEST_DATA_DIR) + "/models/" + name + ".urdf"; }
+std::string model_path(const std::string& name) { return data_dir() + "/models/" + name + ".urdf"; }
 
 io::Loaded<io::NamedModel> load_spart_model(const std::string& name) { return io::model_from_urdf_file(model_path(name)); }
 

@@ -1,15 +1,17 @@
 #include "reference.hpp"
 
+#include "paths.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace spart::test {
 
-std::string reference_dir() { return SPART_TEST_DATA_DIR "/spart_reference"; }
+std::string reference_dir() { return data_dir() + "/spart_reference"; }
 
 std::string shared_dir() {
-  const std::filesystem::path p = std::filesystem::path(SPART_SOURCE_DIR) / ".." / "shared";
+  const std::filesystem::path p = std::filesystem::path(source_dir()) / ".." / "shared";
   return std::filesystem::is_directory(p) ? p.string() : std::string();
 }
 

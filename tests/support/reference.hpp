@@ -13,7 +13,7 @@
 
 namespace spart::test {
 
-/// Folder with the copies of SPART's reference files (set by CMake).
+/// Folder with the copies of SPART's reference files (tests/data/spart_reference).
 std::string reference_dir();
 /// ../shared beside the checkout, or "" when absent.
 std::string shared_dir();
