@@ -40,13 +40,14 @@ spart_install() {
 
 # The compiler cache (docs/testing.md, "The compiler cache"): every build the scripts make compiles
 # through ccache, one cache per user that all clones share, outside the clone:
-# $CCACHE_DIR if set, else ${XDG_CACHE_HOME:-~/.cache}/spart/ccache. SPART_CCACHE=0 turns it off.
+# $CCACHE_DIR if set, else ${XDG_CACHE_HOME:-~/.cache}/spart/ccache, at most $CCACHE_MAXSIZE if set,
+# else 2 GiB (the whole run's entries take about 0.1 GiB). SPART_CCACHE=0 turns it off.
 # Paths under the clone's parent folder (the clone, and ../shared beside it) are hashed relative
 # to the build folder, so a clone in another folder hits the same entries; the compile folder is
 # not hashed (it only names the debug information's compile directory). spart_ccache_setup
 # exports the settings (nested configures, such as the package-consumer test's, see them) and sets
 # SPART_CMAKE_LAUNCHER, the launcher arguments for a configure.
-SPART_CCACHE_MAXSIZE=${SPART_CCACHE_MAXSIZE:-8G}
+SPART_CACHE_DIR=${XDG_CACHE_HOME:-$HOME/.cache}/spart  # also the fuzzer's corpus (scripts/test)
 spart_ccache_setup() {
   if [ "${SPART_CCACHE:-1}" = 0 ] || ! command -v ccache >/dev/null; then
     [ "${SPART_CCACHE:-1}" = 0 ] || echo "spart: ccache not found: compiling without the compiler cache" >&2
@@ -58,8 +59,8 @@ spart_ccache_setup() {
   local parent
   parent=$(cd "$(spart_root)/.." && pwd)
   [ "$parent" != / ] || parent=$(spart_root)
-  export CCACHE_DIR=${CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/spart/ccache}
-  export CCACHE_BASEDIR=$parent CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=$SPART_CCACHE_MAXSIZE
+  export CCACHE_DIR=${CCACHE_DIR:-$SPART_CACHE_DIR/ccache}
+  export CCACHE_BASEDIR=$parent CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-2G}
   export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
   SPART_CMAKE_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   SPART_CCACHE=1
@@ -77,12 +78,12 @@ spart_ccache_report() {
   local hits misses size
   read -r hits misses < <(spart_ccache_counts)
   hits=$((hits - $1)) misses=$((misses - $2))
-  size=$(ccache --print-stats | awk -F'\t' '$1 == "cache_size_kibibyte" { printf "%.1f", $2 / 1048576 }')
+  size=$(ccache --print-stats | awk -F'\t' '$1 == "cache_size_kibibyte" { printf "%.0f", $2 / 1024 }')
   if [ $((hits + misses)) -eq 0 ]; then
-    echo "spart: compiler cache: nothing compiled ($CCACHE_DIR: ${size} GiB, limit $CCACHE_MAXSIZE)"
+    echo "spart: compiler cache: nothing compiled ($CCACHE_DIR: $size MiB, limit $CCACHE_MAXSIZE)"
   else
     echo "spart: compiler cache: $hits hits, $misses misses, hit rate $((100 * hits / (hits + misses))) %" \
-      "($CCACHE_DIR: ${size} GiB, limit $CCACHE_MAXSIZE)"
+      "($CCACHE_DIR: $size MiB, limit $CCACHE_MAXSIZE)"
   fi
 }
 

@@ -166,15 +166,21 @@ endif()
 
 # The main job (examples/nps_fss): its default maneuver keeps its stated bounds, and the
 # program runs, writes its log and refuses bad options with exit status 2.
+# These tests and the LQR example's are compiled at -O1 in Debug builds, as the libraries they
+# drive are: the test and the library instantiate the same templates (the plant, the dynamics),
+# and the linker keeps one copy of each, the test's; at -O0 the sanitized runs took 3 to 8 times
+# longer (docs/testing.md).
 if(TARGET spart_nps_fss)
   add_executable(spart_nps_fss_test examples/nps_fss_test.cpp)
   target_link_libraries(spart_nps_fss_test PRIVATE spart_nps_fss spart_warnings GTest::gtest_main)
+  target_compile_options(spart_nps_fss_test PRIVATE $<$<CONFIG:Debug>:-O1>)
   gtest_discover_tests(spart_nps_fss_test DISCOVERY_TIMEOUT 60)
 endif()
 # The LQR example (examples/lqr): its design and the default recovery keep their stated bounds.
 if(TARGET spart_lqr_recovery)
   add_executable(spart_lqr_recovery_test examples/lqr_test.cpp)
   target_link_libraries(spart_lqr_recovery_test PRIVATE spart_lqr_recovery spart_warnings GTest::gtest_main)
+  target_compile_options(spart_lqr_recovery_test PRIVATE $<$<CONFIG:Debug>:-O1>)
   gtest_discover_tests(spart_lqr_recovery_test DISCOVERY_TIMEOUT 60)
 endif()
 # A run of an example program: its exit status, output and CSV log (examples/expect_run.cmake).

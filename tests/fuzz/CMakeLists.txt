@@ -21,7 +21,11 @@ target_link_libraries(spart_fuzz_urdf PRIVATE spart::spart nlohmann_json::nlohma
 target_compile_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 target_link_options(spart_fuzz_urdf PRIVATE -fsanitize=fuzzer)
 
-set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+# The inputs it keeps (those that reached new code) go to SPART_FUZZ_CORPUS; scripts/test keeps
+# them in the user's cache folder, so that each run starts where the last one stopped instead of
+# spending its seconds finding the same inputs again.
+set(SPART_FUZZ_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/corpus CACHE PATH "Folder of the inputs the fuzzer keeps")
+set(corpus ${SPART_FUZZ_CORPUS})
 file(MAKE_DIRECTORY ${corpus})
 add_test(NAME spart_fuzz_urdf
   COMMAND spart_fuzz_urdf -max_total_time=${SPART_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -max_len=65536
