@@ -151,6 +151,26 @@ if(SPART_TEST_CONSTRAINTS)
   add_test(NAME spart_no_exceptions_test COMMAND spart_no_exceptions_test)
 endif()
 
+# The compiler cache shares objects between clones only when no compile depends on where the
+# clone is (docs/testing.md): a check of this build's compile commands and unity groups, and a
+# check that it fails on a compile whose define names the clone and on a group that includes a
+# member by its absolute path.
+if(CMAKE_GENERATOR MATCHES "Ninja")
+  set(check ${CMAKE_CURRENT_SOURCE_DIR}/ccache/independent_of_the_clone.cmake)
+  add_test(NAME spart_objects_independent_of_the_clone
+    COMMAND ${CMAKE_COMMAND} -DBUILD_NINJA=${CMAKE_BINARY_DIR}/build.ninja -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DUNITY_DIR=${CMAKE_CURRENT_BINARY_DIR}/unity -P ${check})
+  set(probe ${CMAKE_CURRENT_BINARY_DIR}/ccache/probe.ninja)
+  file(WRITE ${probe} "build tests/CMakeFiles/x.dir/x.cpp.o: CXX_COMPILER__x_Release ${CMAKE_CURRENT_SOURCE_DIR}/x.cpp\n"
+    "  DEFINES = -DDATA=\\\"${CMAKE_CURRENT_SOURCE_DIR}/data\\\"\n  FLAGS = -O2\n")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ccache/unity/group.cpp "#include \"${CMAKE_CURRENT_SOURCE_DIR}/x.cpp\"\n")
+  add_test(NAME spart_objects_check_finds_a_path
+    COMMAND ${CMAKE_COMMAND} -DBUILD_NINJA=${probe} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DUNITY_DIR=${CMAKE_CURRENT_BINARY_DIR}/ccache/unity -P ${check})
+  set_tests_properties(spart_objects_check_finds_a_path PROPERTIES
+    PASS_REGULAR_EXPRESSION "name the clone's folder.*tests/CMakeFiles/x\\.dir/x\\.cpp\\.o.*ccache/unity/group\\.cpp")
+endif()
+
 # Consumers: find_package(spart CONFIG) from an install prefix, and add_subdirectory. A host
 # test (it configures and builds a project with the host's packages): not in cross builds.
 if(NOT CMAKE_CROSSCOMPILING AND SPART_WITH_URDF)
