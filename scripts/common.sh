@@ -1,6 +1,6 @@
 # Shared by scripts/test and scripts/demo: install what is missing, configure, build.
-# Debian packages the build needs (Debian 12 names).
-SPART_PACKAGES=(cmake g++ ninja-build ccache libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libexpat1-dev libbenchmark-dev)
+# Debian packages the build needs (Debian 12 names); ccache is installed by spart_ccache_setup.
+SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-dev libcli11-dev liburdfdom-dev libexpat1-dev libbenchmark-dev)
 
 # scripts/bench: Python's venv and pip for PyPI `pin` (Pinocchio's headers).
 SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
@@ -44,41 +44,65 @@ spart_install() {
 # else 2 GiB (the whole run's entries take about 0.1 GiB). SPART_CCACHE=0 turns it off.
 # Paths under the clone's parent folder (the clone, and ../shared beside it) are hashed relative
 # to the build folder, so a clone in another folder hits the same entries; the compile folder is
-# not hashed (it only names the debug information's compile directory). spart_ccache_setup
-# exports the settings (nested configures, such as the package-consumer test's, see them) and sets
-# SPART_CMAKE_LAUNCHER, the launcher arguments for a configure.
+# not hashed (it only names the debug information's compile directory). The launcher carries
+# these settings, so that a build by hand in a folder the scripts configured uses the same cache
+# the same way; they are also exported for nested configures (the package-consumer test's).
+# spart_ccache_setup sets SPART_CMAKE_LAUNCHER (C++) and SPART_CMAKE_C_LAUNCHER (C), the
+# arguments for a configure.
 SPART_CACHE_DIR=${XDG_CACHE_HOME:-$HOME/.cache}/spart  # also the fuzzer's corpus (scripts/test)
 spart_ccache_setup() {
-  if [ "${SPART_CCACHE:-1}" = 0 ] || ! command -v ccache >/dev/null; then
-    [ "${SPART_CCACHE:-1}" = 0 ] || echo "spart: ccache not found: compiling without the compiler cache" >&2
-    SPART_CMAKE_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER= -DCMAKE_CXX_COMPILER_LAUNCHER=)
+  SPART_CCACHE=${SPART_CCACHE:-1}
+  if [ "$SPART_CCACHE" != 0 ]; then
+    spart_install ccache || true  # as root it installs it; otherwise it says how
+    if ! command -v ccache >/dev/null; then
+      echo "spart: ccache is not installed: compiling without the compiler cache" >&2
+      SPART_CCACHE=0
+    fi
+  fi
+  if [ "$SPART_CCACHE" = 0 ]; then
+    SPART_CMAKE_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
+    SPART_CMAKE_C_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=)
     unset CMAKE_C_COMPILER_LAUNCHER CMAKE_CXX_COMPILER_LAUNCHER
-    SPART_CCACHE=0
     return 0
   fi
-  local parent
-  parent=$(cd "$(spart_root)/.." && pwd)
-  [ "$parent" != / ] || parent=$(spart_root)
-  export CCACHE_DIR=${CCACHE_DIR:-$SPART_CACHE_DIR/ccache}
-  export CCACHE_BASEDIR=$parent CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-2G}
-  export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
-  SPART_CMAKE_LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   SPART_CCACHE=1
+  local parent launcher
+  parent=$(cd "$(spart_root)/.." && pwd -P)  # physical, as the compiler sees the paths
+  [ "$parent" != / ] || parent=$(cd "$(spart_root)" && pwd -P)
+  export CCACHE_DIR=${CCACHE_DIR:-$SPART_CACHE_DIR/ccache}
+  export CCACHE_BASEDIR=$parent CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-2Gi}
+  launcher="env;CCACHE_DIR=$CCACHE_DIR;CCACHE_BASEDIR=$CCACHE_BASEDIR;CCACHE_NOHASHDIR=1;CCACHE_MAXSIZE=$CCACHE_MAXSIZE;ccache"
+  export CMAKE_C_COMPILER_LAUNCHER=$launcher CMAKE_CXX_COMPILER_LAUNCHER=$launcher
+  SPART_CMAKE_LAUNCHER=("-DCMAKE_CXX_COMPILER_LAUNCHER=$launcher")
+  SPART_CMAKE_C_LAUNCHER=("-DCMAKE_C_COMPILER_LAUNCHER=$launcher")
 }
 
-# The cache's counters (hits, misses), to report a run's share: spart_ccache_counts prints
-# "hits misses" of the cache so far; spart_ccache_report START_HITS START_MISSES prints the run's.
+# The cache's counters, to report a run's share: spart_ccache_counts prints "hits misses" of the
+# cache so far (0 0 when it cannot be read); spart_ccache_report START_HITS START_MISSES prints
+# the run's. Neither fails (the report runs in scripts/test's exit trap).
 spart_ccache_counts() {
-  [ "${SPART_CCACHE:-0}" = 1 ] || { echo "0 0"; return 0; }
-  ccache --print-stats | awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
-    $1 == "cache_miss" { m += $2 } END { print h + 0, m + 0 }'
+  local stats
+  if [ "${SPART_CCACHE:-0}" != 1 ] || ! stats=$(ccache --print-stats 2>/dev/null); then
+    echo "0 0"
+    return 0
+  fi
+  awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
+    $1 == "cache_miss" { m += $2 } END { print h + 0, m + 0 }' <<<"$stats"
 }
 spart_ccache_report() {
-  [ "${SPART_CCACHE:-0}" = 1 ] || { echo "spart: compiler cache: off"; return 0; }
-  local hits misses size
-  read -r hits misses < <(spart_ccache_counts)
-  hits=$((hits - $1)) misses=$((misses - $2))
-  size=$(ccache --print-stats | awk -F'\t' '$1 == "cache_size_kibibyte" { printf "%.0f", $2 / 1024 }')
+  local stats hits misses size
+  if [ "${SPART_CCACHE:-0}" != 1 ]; then
+    echo "spart: compiler cache: off"
+    return 0
+  fi
+  if ! stats=$(ccache --print-stats 2>/dev/null); then
+    echo "spart: compiler cache: its counters could not be read ($CCACHE_DIR)"
+    return 0
+  fi
+  read -r hits misses size < <(awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
+    $1 == "cache_miss" { m += $2 } $1 == "cache_size_kibibyte" { k = $2 }
+    END { printf "%d %d %.0f\n", h, m, k / 1024 }' <<<"$stats")
+  hits=$((hits - ${1:-0})) misses=$((misses - ${2:-0}))
   if [ $((hits + misses)) -eq 0 ]; then
     echo "spart: compiler cache: nothing compiled ($CCACHE_DIR: $size MiB, limit $CCACHE_MAXSIZE)"
   else

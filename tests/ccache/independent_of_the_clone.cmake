@@ -14,7 +14,11 @@ if(NOT EXISTS ${BUILD_NINJA})
 endif()
 set(allowed "tests/support/paths\\.cpp$|tests/cli/program_path\\.cpp$")
 
-file(STRINGS ${BUILD_NINJA} lines REGEX "^build |^  (DEFINES|FLAGS) = ")
+# One list element per line: the characters CMake's lists treat specially (; [ ]) replaced first.
+file(READ ${BUILD_NINJA} text)
+string(REGEX REPLACE "[][;]" "_" text "${text}")
+string(REPLACE "\n" ";" lines "${text}")
+list(FILTER lines INCLUDE REGEX "^build |^  (DEFINES|FLAGS) = ")
 set(compile "")
 set(offenders)
 set(compiles 0)
@@ -52,4 +56,4 @@ if(offenders)
   message(FATAL_ERROR "these compiles name the clone's folder ${SOURCE_DIR}, so no other clone "
                       "can reuse their cached objects:\n  ${text}")
 endif()
-message(STATUS "${compiles} compiles, none depends on the clone's folder but ${allowed}")
+message(STATUS "${compiles} compiles; none names the clone's folder outside the files made to hold its paths")
