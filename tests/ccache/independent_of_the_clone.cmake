@@ -4,6 +4,7 @@
 # it), except those of the two files made to hold the clone's paths, or when a generated unity
 # group under UNITY_DIR includes a member by an absolute path.
 #   cmake -DBUILD_NINJA=... -DSOURCE_DIR=... [-DUNITY_DIR=...] -P independent_of_the_clone.cmake
+cmake_minimum_required(VERSION 3.25)  # policies of a script run with -P
 foreach(var BUILD_NINJA SOURCE_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "independent_of_the_clone.cmake: give -D${var}=...")
