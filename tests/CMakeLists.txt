@@ -78,7 +78,7 @@ gtest_discover_tests(spart_tests DISCOVERY_TIMEOUT 60)
 # the plant loop's library (asserts and sanitizers stay on; at -O0 the Eigen code is some 20
 # times slower and these tests took about 170 CPU-s of the sanitized run; docs/testing.md).
 set(spart_test_sources)
-spart_test_group(closed_loop control/controllers_test.cpp control/dynamic_controllers_test.cpp
+spart_test_group(closed_loop control/controllers_test.cpp control/dynamic_controllers_test.cpp control/options_test.cpp
   simulation/rk4_test.cpp simulation/step_linearization_test.cpp dynamics/conservation_test.cpp)
 add_executable(spart_closed_loop_tests ${spart_test_sources})
 target_link_libraries(spart_closed_loop_tests PRIVATE spart_test_support GTest::gtest_main)

@@ -103,9 +103,10 @@ int main() {
   spart::ComputedTorque<double, 4> ct(arm.model, ct_options);
   const Eigen::Vector4d q_now(q1, q2, q3, q4);
   if (!ct(arm.model, d, dyn, q_now, q_now, um, umdot, spart::Vector6<double>::Zero(), no_wrench)) return 13;
-  ct.base_reaction(arm.model, d, dyn, spart::Vector6<double>::Zero(), q_now, q_now, um, umdot,
-                   spart::Vector6<double>::Zero(), no_wrench);
-  if (!ct.base_force().allFinite()) return 14;
+  if (!ct.base_reaction(arm.model, d, dyn, spart::Vector6<double>::Zero(), q_now, q_now, um, umdot,
+                        spart::Vector6<double>::Zero(), no_wrench) ||
+      !ct.base_force().allFinite())
+    return 14;
   // Simulation: joint torques are internal, so the linear momentum of the free-floating plant
   // stays what it was (RK4 error only: measured 1e-15 relative over 100 steps of 1 ms).
   spart::FloatingBasePlant<double, 4> plant(arm.model);

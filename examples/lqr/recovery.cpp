@@ -227,6 +227,7 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
     const KinematicsData<double, 4, 4>& plant_kin = plant.kinematics();  // of x
     pushed = k >= push_begin && k < push_end;
     if (k % per_control == 0) {
+      bool reacted = true;  // the computed-torque call succeeded
       if (method == Method::lqr) {
         input = -lqr.K * planar_error(x, o.hold_joints);
       } else {
@@ -237,14 +238,14 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
         base_acceleration << -o.base_stiffness * rotation_vector(x.base_attitude) -
                                  o.base_damping * x.base_velocity.head<3>(),
             -o.base_stiffness * x.base_position - o.base_damping * x.base_velocity.tail<3>();
-        computed_torque.base_reaction(model, kin, dyn, base_acceleration, x.joint_positions, o.hold_joints,
-                                      Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Vector6<double>::Zero(),
-                                      Matrix6N<double, 4>::Zero());
+        reacted = computed_torque.base_reaction(model, kin, dyn, base_acceleration, x.joint_positions, o.hold_joints,
+                                                Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Vector6<double>::Zero(),
+                                                Matrix6N<double, 4>::Zero());
         const Vector6<double>& tau0 = computed_torque.base_force();
         input << tau0(2), tau0(3), tau0(4), computed_torque.torques();  // the table's actuators only
       }
       ++sum.control_steps;
-      if (!input.allFinite()) {
+      if (!input.allFinite() || (method == Method::computed_torque && !reacted)) {
         sum.error = std::string(name(method)) + " controller failed at t = " + std::to_string(t) + " s";
         break;
       }

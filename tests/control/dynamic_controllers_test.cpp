@@ -77,8 +77,8 @@ TEST(ComputedTorque, BaseReactionCompensationHoldsTheBase) {
   const Reference ref;
   const auto controller = [&](KinematicsData<double, kN>& kin, DynamicsData<double, kN>& dyn, const State& x,
                               double t, Forces& f) {
-    control.base_reaction(arm.model, kin, dyn, Vector6<double>::Zero(), x.joint_positions, ref.q(t), ref.qd(t), ref.qdd(t),
-                          Vector6<double>::Zero(), Matrix6N<double, kN>::Zero());
+    ok = control.base_reaction(arm.model, kin, dyn, Vector6<double>::Zero(), x.joint_positions, ref.q(t), ref.qd(t),
+                               ref.qdd(t), Vector6<double>::Zero(), Matrix6N<double, kN>::Zero()) && ok;
     f.base = control.base_force();
     f.joints = control.torques();
   };

@@ -102,15 +102,11 @@ struct Controllers {
     return o;
   }
   static spart::ComputedTorqueOptions<Scalar, N> computed_options(const Model& model) {
-    spart::ComputedTorqueOptions<Scalar, N> o;
-    o.stiffness = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(25));
-    o.damping = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(10));
-    return o;
+    return spart::ComputedTorqueOptions<Scalar, N>(model, Scalar(25), Scalar(10));
   }
   static spart::ResolvedMotionRateOptions<Scalar, N> rmrc_options(const Model& model) {
-    spart::ResolvedMotionRateOptions<Scalar, N> o;
+    spart::ResolvedMotionRateOptions<Scalar, N> o(model, Scalar(1));
     o.body = model.num_links();
-    o.max_rate = spart::VectorN<Scalar, N>::Constant(model.num_coordinates(), Scalar(1));
     return o;
   }
   static spart::ReactionManeuverOptions<Scalar> drm_options(const Model& model) {
@@ -201,7 +197,7 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = controllers.map.update(model, kin, dyn, nb, kin.r[static_cast<std::size_t>(nb)]) && ok;
   ok = controllers.transpose(model, kin, dyn, R0, r0, twist).allFinite() && ok;
   ok = controllers.computed(model, kin, dyn, qm, um, umdot, qm, wF0, wFm) && ok;
-  controllers.computed.base_reaction(model, kin, dyn, zero6, qm, um, umdot, qm, wF0, wFm);
+  ok = controllers.computed.base_reaction(model, kin, dyn, zero6, qm, um, umdot, qm, wF0, wFm) && ok;
   ok = controllers.computed.base_force().allFinite() && ok;
   // simulation: a held-force step and one with forces recomputed at every stage
   ok = plant.step(model, x, Scalar(0.001), forces) && ok;

@@ -90,7 +90,7 @@ class StraightPath {
 
   StraightPath(const Model<Scalar, N, NB>& model, const Options& options)
       : options_(options),
-        rmrc_(model, rate_options(options)),
+        rmrc_(model, rate_options(model, options)),
         rk4_(model.num_coordinates()),
         trial_(model.num_coordinates()),
         best_(model.num_coordinates()) {
@@ -161,8 +161,8 @@ class StraightPath {
   }
 
  private:
-  static ResolvedMotionRateOptions<Scalar, N> rate_options(const Options& o) {
-    ResolvedMotionRateOptions<Scalar, N> r;
+  static ResolvedMotionRateOptions<Scalar, N> rate_options(const Model<Scalar, N, NB>& model, const Options& o) {
+    ResolvedMotionRateOptions<Scalar, N> r(model);  // no rate limit
     r.body = o.body;
     r.point = o.point;
     r.floating_base = o.floating_base;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "spart/control/floating_base_jacobian.hpp"
+#include "spart/control/options_check.hpp"
 
 #include <Eigen/SVD>
 
@@ -36,31 +37,45 @@ class ReactionManeuver {
  public:
   using Options = ReactionManeuverOptions<Scalar>;
 
+  /// nullptr when the options suit the model, else what is wrong, naming the option.
+  static const char* check(const Model<Scalar, N, NB>& model, const Options& options) noexcept {
+    if (!detail::is_body_of(model, options.body)) return "ReactionManeuverOptions::body: not a body of the model";
+    if (!options.point.allFinite()) return "ReactionManeuverOptions::point: must be finite";
+    if (!detail::is_selection(options.base_rows)) return "ReactionManeuverOptions::base_rows: each entry must be 0 or 1";
+    if (!detail::is_selection(options.task_rows)) return "ReactionManeuverOptions::task_rows: each entry must be 0 or 1";
+    if (options.base_rows.sum() + options.task_rows.sum() != static_cast<Scalar>(model.num_coordinates()))
+      return "ReactionManeuverOptions::base_rows, task_rows: the imposed rows must be as many as the joint coordinates";
+    if (!(options.max_gain > Scalar(0))) return "ReactionManeuverOptions::max_gain: must be > 0";
+    return nullptr;
+  }
+
+  /// Refused options (check()) leave a controller whose calls return NaN rates: see error().
   ReactionManeuver(const Model<Scalar, N, NB>& model, const Options& options)
-      : options_(options), map_(model), svd_(model.num_coordinates(), model.num_coordinates(),
-                                              Eigen::ComputeFullU | Eigen::ComputeFullV) {
+      : options_(options), error_(check(model, options)), map_(model),
+        svd_(model.num_coordinates(), model.num_coordinates(), Eigen::ComputeFullU | Eigen::ComputeFullV) {
     const int nq = model.num_coordinates();
     G_.setZero(nq, nq);
     b_.setZero(nq);
     work_.setZero(nq);
     rates_.setZero(nq);
     adjugate_singular_values_.setZero(nq);
-    const Scalar rows = options_.base_rows.sum() + options_.task_rows.sum();
-    valid_ = rows == static_cast<Scalar>(nq);
+    if (error_) rates_.setConstant(detail::no_command<Scalar>());
   }
 
-  /// false when the number of imposed rows is not the number of joints (G not square).
-  bool valid() const noexcept { return valid_; }
+  /// nullptr when the options were accepted; else why they were refused (check()).
+  const char* error() const noexcept { return error_; }
+  /// Whether the options were accepted (error() is nullptr).
+  bool valid() const noexcept { return error_ == nullptr; }
 
   /// Joint rates for the desired base velocity u0_des and point twist t_des given the momentum M'.
-  /// Needs update_kinematics. An invalid configuration returns zero rates.
+  /// Needs update_kinematics. Refused options (error()) give NaN rates.
   template <class D0, class DT, class DP>
   const VectorN<Scalar, N>& operator()(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
                                        DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<D0>& base_velocity,
                                        const Eigen::MatrixBase<DT>& desired_twist,
                                        const Eigen::MatrixBase<DP>& momentum) noexcept {
+    if (error_) return rates_;  // NaN since construction
     rates_.setZero();
-    if (!valid_) return rates_;
     const auto k = static_cast<std::size_t>(options_.body);
     map_.update(model, kin, dyn, options_.body, kin.r[k] + kin.R[k] * options_.point);
     const Vector6<Scalar> drift = map_.base_drift(momentum);  // H0^-1 M'
@@ -105,12 +120,12 @@ class ReactionManeuver {
 
  private:
   Options options_;
+  const char* error_ = nullptr;
   FloatingBaseJacobian<Scalar, N, NB> map_;
   Eigen::Matrix<Scalar, N, N> G_;
   VectorN<Scalar, N> b_, work_, rates_, adjugate_singular_values_;
   Eigen::JacobiSVD<Eigen::Matrix<Scalar, N, N>> svd_;
   Scalar determinant_{0}, gain_{0};
-  bool valid_ = false;
 };
 
 }  // namespace spart

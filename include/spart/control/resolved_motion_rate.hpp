@@ -4,6 +4,7 @@
 #pragma once
 
 #include "spart/control/floating_base_jacobian.hpp"
+#include "spart/control/options_check.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -22,9 +23,17 @@ struct ResolvedMotionRateOptions {
   Vector6<Scalar> task_rows = Vector6<Scalar>::Ones();
   /// Damping lambda of the least-squares solve, in the units of the Jacobian (m for linear rows).
   Scalar damping = Scalar(1e-3);
-  /// Joint-rate limits (> 0); the whole solution is scaled down so none is exceeded. Default:
-  /// none (infinite; a Dynamic vector left empty means the same).
+  /// Joint-rate limits (> 0, one per joint coordinate); the whole solution is scaled down so
+  /// none is exceeded. Default: none (infinite). With N = Dynamic the default vector is empty:
+  /// build the options from the model, ResolvedMotionRateOptions(model), before setting it.
   VectorN<Scalar, N> max_rate = detail::default_vector<Scalar, N>(std::numeric_limits<Scalar>::infinity());
+
+  ResolvedMotionRateOptions() = default;
+  /// max_rate sized for the model's joint coordinates, every one max_rate_all (default: none).
+  template <int NB>
+  explicit ResolvedMotionRateOptions(const Model<Scalar, N, NB>& model,
+                                     Scalar max_rate_all = std::numeric_limits<Scalar>::infinity())
+      : max_rate(VectorN<Scalar, N>::Constant(model.num_coordinates(), max_rate_all)) {}
 };
 
 /// um = A^T (A A^T + lambda^2 1)^-1 (S t_des - S J0 H0^-1 M') with A = S J* (floating) or
@@ -36,21 +45,49 @@ class ResolvedMotionRate {
  public:
   using Options = ResolvedMotionRateOptions<Scalar, N>;
 
+  /// nullptr when the options suit the model, else what is wrong, naming the option.
+  static const char* check(const Model<Scalar, N, NB>& model, const Options& options) noexcept {
+    if (!detail::is_body_of(model, options.body)) return "ResolvedMotionRateOptions::body: not a body of the model";
+    if (!options.point.allFinite()) return "ResolvedMotionRateOptions::point: must be finite";
+    if (!detail::is_selection(options.task_rows)) return "ResolvedMotionRateOptions::task_rows: each entry must be 0 or 1";
+    if (!(detail::is_finite(options.damping) && options.damping >= Scalar(0)))
+      return "ResolvedMotionRateOptions::damping: must be finite and >= 0";
+    if (options.max_rate.size() != model.num_coordinates())
+      return "ResolvedMotionRateOptions::max_rate: needs one limit per joint coordinate of the model "
+             "(build the options from the model: ResolvedMotionRateOptions(model, max_rate))";
+    for (Eigen::Index i = 0; i < options.max_rate.size(); ++i)
+      if (!(options.max_rate(i) > Scalar(0)))
+        return "ResolvedMotionRateOptions::max_rate: limits must be > 0 (infinity: no limit)";
+    return nullptr;
+  }
+
+  /// Refused options (check()) leave a controller whose calls return NaN rates: see error().
   ResolvedMotionRate(const Model<Scalar, N, NB>& model, const Options& options)
-      : options_(options), map_(model) {
+      : options_(options), error_(check(model, options)), map_(model) {
     rates_.setZero(model.num_coordinates());
     A_.setZero(6, model.num_coordinates());
-    if (options_.max_rate.size() != model.num_coordinates())
-      options_.max_rate = VectorN<Scalar, N>::Constant(model.num_coordinates(), std::numeric_limits<Scalar>::infinity());
+    if (error_) {
+      options_ = Options();
+      options_.max_rate.setConstant(model.num_coordinates(), std::numeric_limits<Scalar>::infinity());
+      rates_.setConstant(detail::no_command<Scalar>());
+    }
   }
+
+  /// nullptr when the options were accepted; else why they were refused (check()).
+  const char* error() const noexcept { return error_; }
 
   /// Joint rates for the desired twist [omega; point velocity] (inertial) of the point, given the
   /// system's generalized momentum M' (FloatingBaseJacobian::momentum; zero when starting at rest).
-  /// Needs update_kinematics for the current state. Non-finite input gives non-finite rates.
+  /// Needs update_kinematics for the current state. Non-finite input gives non-finite rates, and
+  /// so do refused options (error(); ok() is then false).
   template <class DT, class DP>
   const VectorN<Scalar, N>& operator()(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
                                        DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DT>& desired_twist,
                                        const Eigen::MatrixBase<DP>& momentum) noexcept {
+    if (error_) {
+      map_ok_ = false;
+      return rates_;
+    }
     const auto k = static_cast<std::size_t>(options_.body);
     const Vector3<Scalar> p = kin.r[k] + kin.R[k] * options_.point;
     map_ok_ = map_.update(model, kin, dyn, options_.body, p);
@@ -73,13 +110,15 @@ class ResolvedMotionRate {
   }
 
   const Options& options() const noexcept { return options_; }
-  /// false when the last call's H0 was not positive definite (its rates are then unreliable).
+  /// false when the last call's H0 was not positive definite (its rates are then unreliable), or
+  /// the options were refused.
   bool ok() const noexcept { return map_ok_; }
   /// The map of the last call (J0, Jm, J*, H0, H0m).
   const FloatingBaseJacobian<Scalar, N, NB>& map() const noexcept { return map_; }
 
  private:
   Options options_;
+  const char* error_ = nullptr;
   FloatingBaseJacobian<Scalar, N, NB> map_;
   Matrix6N<Scalar, N> A_;
   VectorN<Scalar, N> rates_;

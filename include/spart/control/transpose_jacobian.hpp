@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spart/control/floating_base_jacobian.hpp"
+#include "spart/control/options_check.hpp"
 
 #include <Eigen/Geometry>
 
@@ -27,15 +28,37 @@ struct TransposeJacobianOptions {
 
 /// F = K_p e + K_d (t_des - t), e = [rotation vector of R_des R^T; p_des - p], and
 /// tau_m = J*^T F - D qdot (floating) or Jm^T F - D qdot (fixed base). Holds no singularity: near one, the
-/// torques in the lost direction vanish instead of growing. Non-finite input gives non-finite torques.
+/// torques in the lost direction vanish instead of growing. Non-finite input gives non-finite
+/// torques, and so do refused options (error()).
 template <class Scalar, int N, int NB = N>
 class TransposeJacobian {
  public:
   using Options = TransposeJacobianOptions<Scalar>;
 
-  TransposeJacobian(const Model<Scalar, N, NB>& model, const Options& options) : options_(options), map_(model) {
-    torques_.setZero(model.num_coordinates());
+  /// nullptr when the options suit the model, else what is wrong, naming the option.
+  static const char* check(const Model<Scalar, N, NB>& model, const Options& options) noexcept {
+    if (!detail::is_body_of(model, options.body)) return "TransposeJacobianOptions::body: not a body of the model";
+    if (!options.point.allFinite() || !options.orientation.allFinite())
+      return "TransposeJacobianOptions::point, orientation: must be finite";
+    if (!detail::finite_non_negative(options.stiffness)) return "TransposeJacobianOptions::stiffness: gains must be finite and >= 0";
+    if (!detail::finite_non_negative(options.damping)) return "TransposeJacobianOptions::damping: gains must be finite and >= 0";
+    if (!(detail::is_finite(options.joint_damping) && options.joint_damping >= Scalar(0)))
+      return "TransposeJacobianOptions::joint_damping: must be finite and >= 0";
+    return nullptr;
   }
+
+  /// Refused options (check()) leave a controller whose calls return NaN torques: see error().
+  TransposeJacobian(const Model<Scalar, N, NB>& model, const Options& options)
+      : options_(options), error_(check(model, options)), map_(model) {
+    torques_.setZero(model.num_coordinates());
+    if (error_) {
+      options_ = Options();
+      torques_.setConstant(detail::no_command<Scalar>());
+    }
+  }
+
+  /// nullptr when the options were accepted; else why they were refused (check()).
+  const char* error() const noexcept { return error_; }
 
   /// Joint torques towards the pose (R_des, p_des) with desired twist t_des = [omega; v] (inertial).
   /// Needs update_kinematics for the current state (positions and velocities).
@@ -44,6 +67,7 @@ class TransposeJacobian {
                                        DynamicsData<Scalar, N, NB>& dyn, const Eigen::MatrixBase<DR>& R_des,
                                        const Eigen::MatrixBase<Dp>& p_des,
                                        const Eigen::MatrixBase<DT>& desired_twist) noexcept {
+    if (error_) return torques_;
     const auto k = static_cast<std::size_t>(options_.body);
     const Vector3<Scalar> p = kin.r[k] + kin.R[k] * options_.point;
     const Matrix3<Scalar> R = kin.R[k] * options_.orientation;
@@ -64,6 +88,7 @@ class TransposeJacobian {
 
  private:
   Options options_;
+  const char* error_ = nullptr;
   FloatingBaseJacobian<Scalar, N, NB> map_;
   VectorN<Scalar, N> torques_;
 };
