@@ -22,6 +22,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <unistd.h>
+
 namespace spart::bench {
 
 std::string CaseInfo::name() const { return model + "/" + algo + "/" + scalar + "/" + path + "/" + library; }
@@ -55,9 +57,12 @@ State make_state(int nq, const Eigen::Vector3d& tip_offset) {
 
 namespace {
 
-/// Collects every timed round; prints nothing (the table comes at the end).
+/// Collects every timed round (the table comes at the end). Progress on stderr: a count rewritten
+/// in place on a terminal, a line every 25 cases otherwise (a pipe or a log file), or nothing.
 class Collector : public benchmark::BenchmarkReporter {
  public:
+  explicit Collector(bool progress) : progress_(progress), terminal_(progress && isatty(fileno(stderr)) == 1) {}
+
   std::map<std::string, std::string> machine;
   std::unordered_map<std::string, std::vector<std::pair<double, long long>>> runs;  // name -> (ns per call, calls)
   std::vector<std::string> failures;
@@ -94,13 +99,19 @@ class Collector : public benchmark::BenchmarkReporter {
       if (r.iterations <= 0) continue;
       runs[name].emplace_back(r.real_accumulated_time * 1e9 / static_cast<double>(r.iterations),
                               static_cast<long long>(r.iterations));
-      std::fprintf(stderr, "\rspart bench: %zu timed", ++done_);
+      ++done_;
+      if (terminal_) std::fprintf(stderr, "\rspart bench: %zu timed", done_);
+      else if (progress_ && done_ % 25 == 0) std::fprintf(stderr, "spart bench: %zu timed\n", done_);
       std::fflush(stderr);
     }
   }
-  void Finalize() override { std::fprintf(stderr, "\n"); }
+  void Finalize() override {
+    if (terminal_) std::fprintf(stderr, "\n");
+    else if (progress_ && done_ % 25 != 0) std::fprintf(stderr, "spart bench: %zu timed\n", done_);
+  }
 
  private:
+  bool progress_, terminal_;
   std::size_t done_ = 0;
 };
 
@@ -312,7 +323,7 @@ int run(const Options& options, const std::string& format) {
         if (round == 0) b->MinWarmUpTime(std::min(options.min_time, 0.05));
       }
     }
-  Collector collector;
+  Collector collector(options.progress);
   benchmark::RunSpecifiedBenchmarks(&collector, std::string("."));
   benchmark::ClearRegisteredBenchmarks();
   for (const std::string& f : collector.failures) std::fprintf(stderr, "spart bench: %s\n", f.c_str());

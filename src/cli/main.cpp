@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +38,32 @@ const char* joint_type(spart::JointType t) {
     case spart::JointType::fixed: return "fixed";
   }
   return "unknown";
+}
+
+/// s without the spaces around it.
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t"), last = s.find_last_not_of(" \t");
+  return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+}
+
+/// The keys `spart eval --what` takes, comma-separated.
+std::string output_key_list() {
+  std::string list;
+  for (const std::string& k : spart::io::output_keys()) list += (list.empty() ? "" : ",") + k;
+  return list;
+}
+
+/// --dt: a positive, finite number of seconds (CLI11's own range check prints 300 digits).
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (value.empty() || end == value.c_str() || *end != '\0' || !(v > 0) || !std::isfinite(v))
+          return "must be a positive number of seconds, not '" + value + "'";
+        return "";
+      },
+      "SECONDS > 0");
 }
 
 /// Exit status after writing the result: 1 when standard output could not take it (a full disk).
@@ -111,35 +138,59 @@ void print_info(const nlohmann::json& d) {
   std::printf("%s: %d links, %d joint coordinates (+6 of the base), mass %.6g kg\n",
               d["name"].get<std::string>().c_str(), d["links"].get<int>(), d["degrees_of_freedom"]["joints"].get<int>(),
               d["mass"].get<double>());
-  std::printf("%-5s %-20s %-6s %-24s %-9s %-22s %-5s %-11s %s\n", "body", "name", "parent", "joint", "type", "axis",
-              "q", "mass [kg]", "limits (lower upper velocity effort)");
+  // Columns as wide as their longest entry; coordinates numbered from 0, as in --json and C++.
+  // Limits in the joint's units: rad, rad/s, N m (revolute) or m, m/s, N (prismatic).
+  struct Row {
+    std::string body, name, parent, joint, type, axis, q, mass, limits;
+  };
+  std::vector<Row> rows;
+  rows.push_back({"body", "name", "parent", "joint", "type", "axis", "q", "mass [kg]",
+                  "limits: lower upper [rad|m], velocity [rad/s|m/s], effort [N m|N]"});
   for (const auto& b : d["bodies"]) {
-    std::printf("%-5d %-20s %-6d", b["index"].get<int>(), b["name"].get<std::string>().c_str(), b["parent"].get<int>());
+    Row r;
+    r.body = std::to_string(b["index"].get<int>());
+    r.name = b["name"].get<std::string>();
+    r.parent = std::to_string(b["parent"].get<int>());
+    char mass[32];
+    std::snprintf(mass, sizeof mass, "%.6g", b["mass"].get<double>());
+    r.mass = mass;
     if (b.contains("joint")) {
       const auto& j = b["joint"];
       const auto& a = j["axis"];
       char axis[64];
       std::snprintf(axis, sizeof axis, "(%.3g, %.3g, %.3g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
       const int q = j["coordinate"].get<int>();
-      std::printf(" %-24s %-9s %-22s %-5s", j["name"].get<std::string>().c_str(), j["type"].get<std::string>().c_str(),
-                  axis, q < 0 ? "-" : std::to_string(q + 1).c_str());
-    } else {
-      std::printf(" %-24s %-9s %-22s %-5s", "(base)", "", "", "");
-    }
-    std::printf(" %-11.6g", b["mass"].get<double>());
-    if (b.contains("joint")) {
+      r.joint = j["name"].get<std::string>();
+      r.type = j["type"].get<std::string>();
+      r.axis = axis;
+      r.q = q < 0 ? "-" : std::to_string(q);
       for (const char* k : {"lower", "upper", "velocity", "effort"}) {
-        const auto& v = b["joint"]["limits"][k];
-        if (v.is_null())
-          std::printf(std::string(k) == "lower" ? " -inf" : " inf");
-        else
-          std::printf(" %g", v.get<double>());
+        const auto& v = j["limits"][k];
+        char value[32];
+        if (v.is_null()) std::snprintf(value, sizeof value, "%s", std::string(k) == "lower" ? "-inf" : "inf");
+        else std::snprintf(value, sizeof value, "%g", v.get<double>());
+        r.limits += (r.limits.empty() ? "" : " ") + std::string(value);
       }
+    } else {
+      r.joint = "(base)";
     }
-    std::printf("\n");
+    rows.push_back(std::move(r));
   }
-  std::printf("coordinates (qm order):");
-  int k = 1;
+  std::size_t w[8] = {};
+  for (const Row& r : rows) {
+    const std::string* cells[8] = {&r.body, &r.name, &r.parent, &r.joint, &r.type, &r.axis, &r.q, &r.mass};
+    for (int c = 0; c < 8; ++c) w[c] = std::max(w[c], cells[c]->size());
+  }
+  for (const Row& r : rows) {
+    const std::string* cells[8] = {&r.body, &r.name, &r.parent, &r.joint, &r.type, &r.axis, &r.q, &r.mass};
+    std::string line;
+    for (int c = 0; c < 8; ++c) line += *cells[c] + std::string(w[c] - cells[c]->size() + 1, ' ');
+    line += r.limits;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    std::printf("%s\n", line.c_str());
+  }
+  std::printf("coordinates (qm order, from 0):");
+  int k = 0;
   for (const auto& c : d["coordinates"]) std::printf(" %d:%s", k++, c.get<std::string>().c_str());
   std::printf("\n");
 }
@@ -179,12 +230,14 @@ bool read_state(const std::string& state_path, const spart::ModelXd& model, spar
 }
 
 int eval(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path,
-         const std::vector<std::string>& what) {
-  for (const std::string& key : what)  // a usage error, found before any input is read
+         std::vector<std::string> what) {
+  for (std::string& key : what) {  // a usage error, found before any input is read
+    key = trimmed(key);            // "t0, r_com" names t0 and r_com
     if (std::find(spart::io::output_keys().begin(), spart::io::output_keys().end(), key) == spart::io::output_keys().end()) {
-      std::fprintf(stderr, "spart: --what: unknown output '%s'\n", key.c_str());
+      std::fprintf(stderr, "spart: --what: unknown output '%s' (the outputs: %s)\n", key.c_str(), output_key_list().c_str());
       return 2;
     }
+  }
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
   spart::io::Inputs inputs;
@@ -217,8 +270,8 @@ int linearize(const std::string& model_path, const spart::io::UrdfOptions& optio
 
 int codegen(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& name,
             const std::string& output) {
-  if (!spart::io::is_cpp_identifier(name)) {
-    std::fprintf(stderr, "spart: --name: '%s' is not a C++ identifier (it names the generated namespace)\n", name.c_str());
+  if (const std::string why = spart::io::why_not_cpp_identifier(name); !why.empty()) {
+    std::fprintf(stderr, "spart: --name: %s (it names the generated namespace)\n", why.c_str());
     return 2;
   }
   spart::io::NamedModel named;
@@ -287,7 +340,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("MODEL", model, model_help)->required();
   eval_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um u0dot umdot wF0 wFm tau0 taum)")
       ->required();
-  eval_cmd->add_option("--what", what, "only these outputs (comma-separated SPART names)")->delimiter(',');
+  eval_cmd->add_option("--what", what, "only these outputs, comma-separated: " + output_key_list())->delimiter(',');
   mass_property_flags(eval_cmd, urdf.strict_mass_properties);
   eval_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
@@ -297,7 +350,7 @@ int main(int argc, char** argv) {
       "linearize", "one plant step with the state's forces held, and its linearization A, B, as JSON");
   linearize_cmd->add_option("MODEL", model, model_help)->required();
   linearize_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um tau0 taum wF0 wFm)")->required();
-  linearize_cmd->add_option("--dt", dt, "step length (s)")->required()->check(CLI::PositiveNumber);
+  linearize_cmd->add_option("--dt", dt, "step length (s, > 0)")->required()->check(positive_seconds());
   linearize_cmd->add_option("--integrator", integrator, "rk4 (the plant's step) or euler (semi-implicit)")
       ->check(CLI::IsMember({"rk4", "euler"}))
       ->capture_default_str();
@@ -334,6 +387,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--no-float", no_float, "double only");
   bench_cmd->add_flag("--no-pinocchio", no_pinocchio, "spart only, also when built with Pinocchio");
   mass_property_flags(bench_cmd, bench.strict_inertia);
+  bench_cmd->add_flag("-q,--quiet", quiet, "do not print the progress count");
 #endif
 
   try {
@@ -354,6 +408,7 @@ int main(int argc, char** argv) {
       bench.sweep = !no_sweep;
       bench.with_float = !no_float;
       bench.pinocchio = !no_pinocchio;
+      bench.progress = !quiet;
       const int status = spart::bench::run(bench, json ? "json" : bench_csv ? "csv" : "table");
       const int written = finish_output();
       return status != 0 ? status : written;

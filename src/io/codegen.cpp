@@ -83,7 +83,7 @@ std::string name_list(const std::vector<std::string>& names) {
 
 }  // namespace
 
-bool is_cpp_identifier(const std::string& name) {
+std::string why_not_cpp_identifier(const std::string& name) {
   static const std::set<std::string> keywords = {
       "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch",
       "char", "char16_t", "char32_t", "char8_t", "class", "compl", "concept", "const", "consteval", "constexpr",
@@ -93,22 +93,33 @@ bool is_cpp_identifier(const std::string& name) {
       "nullptr", "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast",
       "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
       "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename",
-      "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq", "spart",
-      "std", "Eigen"};
-  if (name.empty() || name.size() > 200 || keywords.count(name)) return false;
-  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+      "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq"};
+  static const std::set<std::string> used = {"spart", "std", "Eigen"};
+  const std::string quoted = "'" + name + "'";
+  if (name.empty()) return "the name is empty";
+  if (name.size() > 200) return quoted.substr(0, 40) + "...' is longer than 200 characters";
+  if (keywords.count(name)) return quoted + " is a C++ keyword";
+  if (used.count(name)) return quoted + " is a namespace the generated header uses";
+  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_'))
+    return quoted + " is not a C++ identifier: it must start with a letter or '_'";
   for (const char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      return quoted + " is not a C++ identifier: only letters, digits and '_'";
   // Reserved: any "__", or '_' and a capital first. Macros (linux, NULL, EOF) the header
   // itself refuses with #error.
-  return name.find("__") == std::string::npos && !(name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1])));
+  if (name.find("__") != std::string::npos || (name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1]))))
+    return quoted + " is reserved for the implementation ('__', or '_' and a capital letter first)";
+  return "";
 }
+
+bool is_cpp_identifier(const std::string& name) { return why_not_cpp_identifier(name).empty(); }
 
 Loaded<std::string> generate_model_header(const NamedModel& named, const std::string& name, const std::string& source) {
   Loaded<std::string> result;
   const ModelXd& m = named.model;
   const int nq = m.num_coordinates(), nb = m.num_links();
-  if (!is_cpp_identifier(name)) result.error = "'" + name + "' is not a C++ identifier (it names the generated namespace)";
+  if (const std::string why = why_not_cpp_identifier(name); !why.empty())
+    result.error = "--name: " + why + " (it names the generated namespace)";
   else if (nq < 1) result.error = "the model has no moving joint: spart's fixed-size algorithms need at least one (use the runtime-sized model)";
   else if (named.body_names.size() != static_cast<std::size_t>(nb + 1) || named.joint_names.size() != static_cast<std::size_t>(nb + 1))
     result.error = "the names do not match the model's bodies";

@@ -1,9 +1,12 @@
 #include "spart/io/evaluate.hpp"
 
+#include "spart/model/validate.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace spart::io {
@@ -103,9 +106,26 @@ Loaded<Inputs> inputs_from_json(const nlohmann::json& j, const ModelXd& model) {
     Eigen::MatrixXd m;
     if (std::string e = read_matrix(value, field->rows, field->cols, m); !e.empty()) {
       result.error = "state: '" + key + "' " + e;
+      // the sizes that come from the model, in words
+      const auto count = [](Eigen::Index k, const char* one, const char* many) {
+        return k == 0 ? std::string("no ") + many : std::to_string(k) + " " + (k == 1 ? one : many);
+      };
+      if (key == "qm" || key == "um" || key == "umdot" || key == "taum")
+        result.error += " (the model has " + count(nq, "joint coordinate", "joint coordinates") + ")";
+      else if (key == "wFm")
+        result.error += " (the model has " + count(nl, "link", "links") + ": one wrench column each)";
       return result;
     }
     field->store(m);
+  }
+  // The same rule as a model's fixed rotations (spart/model/validate.hpp): finite, R0^T R0 = 1
+  // within sqrt(epsilon), det +1.
+  if (spart::detail::check_rotation(Eigen::Matrix3d(s.R0)) != ErrorCode::none) {
+    char detail[160];
+    std::snprintf(detail, sizeof detail, "max |R0^T R0 - 1| = %.3g (at most %.1e), det R0 = %.6g (must be +1)",
+                  (s.R0.transpose() * s.R0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+                  spart::detail::input_tolerance<double>(), s.R0.determinant());
+    result.error = "state: 'R0' is not a rotation matrix: " + std::string(detail);
   }
   return result;
 }

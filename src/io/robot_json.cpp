@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <initializer_list>
 #include <fstream>
 #include <sstream>
 
@@ -75,6 +76,21 @@ void set_transform(const Eigen::MatrixXd& T, Matrix3<double>& R, Vector3<double>
   p = T.topRightCorner<3, 1>();
 }
 
+/// Refuses a field of obj that SPART's struct does not have (a misspelled "nq" is an error, as
+/// in a state file, not a field silently ignored).
+void only_known_fields(const json& obj, std::initializer_list<const char*> known, const std::string& where) {
+  if (!obj.is_object()) return;  // the caller's member() says what it expected
+  for (const auto& [key, value] : obj.items()) {
+    bool found = false;
+    for (const char* k : known) found = found || key == k;
+    if (!found) {
+      std::string list;
+      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      throw ReadError{where + "." + key + ": unknown field (SPART's struct has " + list + ")"};
+    }
+  }
+}
+
 std::string string_or(const json& obj, const char* key, const std::string& fallback) {
   if (obj.is_object()) {
     auto it = obj.find(key);
@@ -87,6 +103,13 @@ NamedModel read_robot(const json& top) {
   const bool wrapped = top.is_object() && top.contains("robot");
   const json& robot = wrapped ? top["robot"] : top;
   const json* meta = (wrapped && top.contains("meta") && top["meta"].is_object()) ? &top["meta"] : nullptr;
+  // a file with the robot beside its metadata and reference states (SPART's reference files)
+  if (wrapped) {
+    for (const auto& [key, value] : top.items())
+      if (key != "robot" && key != "meta" && key != "states")
+        throw ReadError{key + ": unknown field (the file holds robot, and optionally meta and states)"};
+  }
+  only_known_fields(robot, {"name", "n_q", "n_links_joints", "links", "joints", "base_link", "con", "origin"}, "robot");
 
   const auto links = struct_array(member(robot, "links", "robot"), "robot.links");
   const auto joints = struct_array(member(robot, "joints", "robot"), "robot.joints");
@@ -113,6 +136,14 @@ NamedModel read_robot(const json& top) {
   out.joint_names.assign(static_cast<std::size_t>(n + 1), std::string());
 
   const json& base = member(robot, "base_link", "robot");
+  only_known_fields(base, {"mass", "inertia", "T", "name"}, "robot.base_link");
+  if (robot.contains("con")) only_known_fields(robot["con"], {"branch", "child", "child_base"}, "robot.con");
+  for (std::size_t i = 0; i < links.size(); ++i)
+    only_known_fields(*links[i], {"id", "parent_joint", "T", "mass", "inertia", "name"},
+                      "robot.links[" + std::to_string(i + 1) + "]");
+  for (std::size_t k = 0; k < joints.size(); ++k)
+    only_known_fields(*joints[k], {"id", "type", "q_id", "parent_link", "child_link", "axis", "T", "name"},
+                      "robot.joints[" + std::to_string(k + 1) + "]");
   out.model.edit_body(0).mass = number(member(base, "mass", "robot.base_link"), "robot.base_link.mass");
   out.model.edit_body(0).inertia = matrix(member(base, "inertia", "robot.base_link"), 3, 3, "robot.base_link.inertia");
   out.body_names[0] = string_or(base, "name", meta ? string_or(*meta, "base_link_name", "base") : "base");

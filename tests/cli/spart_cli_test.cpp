@@ -320,11 +320,82 @@ TEST(SpartEval, UrdfModelsMatchSpart) {
   EXPECT_TRUE(spart("info --quiet '" + reference_file("ManiSat_2Arm_2_2") + "'").err.empty());
 }
 
+TEST(SpartCli, StatesWithAnR0ThatIsNotARotationAreRefused) {
+  // The same rule in eval and linearize: R0^T R0 = 1 within sqrt(epsilon) and det +1.
+  const std::string model = reference_file("SC_3DoF");
+  for (const auto& [name, R0] : std::vector<std::pair<std::string, std::string>>{
+           {"scaled", "[[1,0,0],[0,2,0],[0,0,1]]"},
+           {"zero", "[[0,0,0],[0,0,0],[0,0,0]]"},
+           {"reflection", "[[1,0,0],[0,1,0],[0,0,-1]]"},
+           {"typed with 4 digits", "[[0.7071,-0.7071,0],[0.7071,0.7071,0],[0,0,1]]"}}) {
+    const std::string state = write_temp("r0.json", "{\"R0\": " + R0 + "}");
+    for (const std::string command : {"eval", "linearize"}) {
+      const ProgramRun r = spart(command + " '" + model + "' --state '" + state + "'" + (command == "linearize" ? " --dt 0.01" : ""));
+      EXPECT_EQ(r.status, 1) << command << " " << name;
+      EXPECT_NE(r.err.find("'R0' is not a rotation matrix"), std::string::npos) << command << " " << name << ": " << r.err;
+    }
+  }
+  // a rotation to round-off (the reference files' R0 come from angles) is taken
+  const std::string rotation = write_temp("r0.json", "{\"R0\": [[0.6,-0.8,0],[0.8,0.6,0],[0,0,1]]}");
+  EXPECT_EQ(spart("eval '" + model + "' --state '" + rotation + "' --what r_com").status, 0);
+  EXPECT_EQ(spart("linearize '" + model + "' --state '" + rotation + "' --dt 0.01").status, 0);
+}
+
+TEST(SpartCli, UsageMessagesSayWhatIsExpected) {
+  const std::string model = reference_file("SC_3DoF"), state = write_temp("s.json", "{}");
+  for (const char* dt : {"0", "-1", "abc", "1e999", "inf"}) {
+    const ProgramRun r = spart("linearize '" + model + "' --state '" + state + "' --dt " + dt);
+    EXPECT_EQ(r.status, 2) << dt;
+    EXPECT_NE(r.err.find("must be a positive number of seconds"), std::string::npos) << dt << ": " << r.err;
+    EXPECT_LT(r.err.size(), 400u) << r.err;  // not CLI11's 300-digit range
+  }
+  // --what: spaces around the names are fine; an unknown name lists the valid ones
+  const ProgramRun spaced = spart("eval '" + model + "' --state '" + state + "' --what 't0, r_com'");
+  ASSERT_EQ(spaced.status, 0) << spaced.err;
+  const nlohmann::json out = nlohmann::json::parse(spaced.out);
+  EXPECT_TRUE(out.contains("t0") && out.contains("r_com") && out.size() == 2u) << spaced.out;
+  const ProgramRun unknown = spart("eval '" + model + "' --state '" + state + "' --what t0,rcom");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown output 'rcom' (the outputs: RJ,RL,"), std::string::npos) << unknown.err;
+  EXPECT_NE(spart("eval --help").out.find("RJ,RL,rJ"), std::string::npos);
+  // a joint vector for a model without joints: the count in words
+  const std::string qm = write_temp("qm.json", "{\"qm\": [0.1, 0.2, 0.3]}");
+  const ProgramRun none = spart("eval --quiet '" + urdf_file("Simple_Spacecraft") + "' --state '" + qm + "'");
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.err.find("'qm' has 3 rows, expected 0 x 1 (the model has no joint coordinates)"), std::string::npos) << none.err;
+  const ProgramRun three = spart("eval '" + model + "' --state '" + write_temp("qm2.json", "{\"qm\": [0.1]}") + "'");
+  EXPECT_NE(three.err.find("(the model has 3 joint coordinates)"), std::string::npos) << three.err;
+}
+
+TEST(SpartCli, InfoColumnsStayInLineWithLongNames) {
+  const std::string long_name = "a_joint_with_a_name_much_longer_than_the_column_was";
+  const std::string urdf = write_temp("long.urdf",
+      "<robot name='r'><link name='base'><inertial><mass value='10'/><inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' "
+      "iyz='0'/></inertial></link><link name='l1'><inertial><mass value='1'/><inertia ixx='0.1' iyy='0.1' izz='0.1' "
+      "ixy='0' ixz='0' iyz='0'/></inertial></link><joint name='" + long_name + "' type='revolute'><parent link='base'/>"
+      "<child link='l1'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='2' effort='30'/></joint></robot>");
+  const ProgramRun r = spart("info '" + urdf + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string title, header, base, link;
+  std::getline(lines, title);
+  std::getline(lines, header);
+  std::getline(lines, base);
+  std::getline(lines, link);
+  const auto type_column = header.find("type");
+  ASSERT_NE(type_column, std::string::npos) << r.out;
+  EXPECT_EQ(link.find("revolute"), type_column) << r.out;  // the type starts under its heading
+  EXPECT_EQ(link.find(long_name), header.find("joint")) << r.out;
+  EXPECT_NE(header.find("[rad|m]"), std::string::npos) << r.out;  // the limits' units
+  EXPECT_NE(r.out.find("coordinates (qm order, from 0): 0:" + long_name), std::string::npos) << r.out;
+}
+
 TEST(SpartCli, InfoOfAUrdf) {
   const ProgramRun r = spart("info '" + urdf_file("SC_3DoF") + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Chaser: 5 links, 3 joint coordinates"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("coordinates (qm order): 1:Joint_1 2:Joint_2 3:Joint_3"), std::string::npos) << r.out;
+  // numbered from 0, as in --json and C++
+  EXPECT_NE(r.out.find("coordinates (qm order, from 0): 0:Joint_1 1:Joint_2 2:Joint_3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" -inf inf inf inf"), std::string::npos) << r.out;  // SPART's joints have no <limit>
   EXPECT_NE(r.err.find("warning: "), std::string::npos);  // ... and say so
   const ProgramRun kuka = spart("info --json '" + urdf_file("kuka_iiwa") + "'");
@@ -344,10 +415,14 @@ TEST(SpartCodegen, WritesAHeaderAndRefusesBadNames) {
   EXPECT_NE(header.find("inline constexpr int num_coordinates = 3;"), std::string::npos);
   const ProgramRun to_stdout = spart("codegen '" + urdf_file("SC_3DoF") + "' --name chaser -o - --quiet");
   EXPECT_EQ(to_stdout.out, header);
-  for (const char* bad : {"2fast", "class", "a-b", "spart"}) {
+  // each refusal says why: not an identifier, a keyword, a namespace the header uses, reserved
+  for (const auto& [bad, why] : std::vector<std::pair<std::string, std::string>>{
+           {"2fast", "not a C++ identifier"}, {"a-b", "not a C++ identifier"}, {"class", "is a C++ keyword"},
+           {"namespace", "is a C++ keyword"}, {"spart", "a namespace the generated header uses"},
+           {"a__b", "reserved"}}) {
     const ProgramRun b = spart("codegen '" + urdf_file("SC_3DoF") + "' --name '" + bad + "' -o -");
     EXPECT_EQ(b.status, 2) << bad;
-    EXPECT_NE(b.err.find("not a C++ identifier"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find(why), std::string::npos) << b.err;
   }
   EXPECT_EQ(spart("codegen '" + urdf_file("SC_3DoF") + "' -o -").status, 2);  // --name is required
   EXPECT_EQ(spart("codegen /no/such.urdf --name x -o -").status, 1);
@@ -414,6 +489,17 @@ TEST(SpartBench, JsonSmokeRun) {
   }
   EXPECT_EQ(d["results"].size(), 39u);
   EXPECT_TRUE(d["fits"].empty());  // one chain size: no slope
+  // stderr is a file here, not a terminal: the progress count comes in whole lines
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("spart bench: 25 timed\nspart bench: 50 timed\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("spart bench: 117 timed\n"), std::string::npos) << r.err;  // 39 cases, 3 rounds
+  EXPECT_EQ(r.err.find("timedspart"), std::string::npos) << r.err;
+}
+
+TEST(SpartBench, QuietDropsTheProgressCount) {
+  const ProgramRun r = spart("bench -q --filter '^chain1/fd/double' --min-time 0.001 --rounds 1 --csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("timed"), std::string::npos) << r.err;
 }
 
 TEST(SpartBench, CsvAndErrors) {

@@ -66,6 +66,26 @@ TEST(RobotJson, MissingField) {
   EXPECT_EQ(error_of(j), "robot.links[3]: missing field 'mass'");
 }
 
+TEST(RobotJson, MisspelledFieldsAreRefusedNamingThem) {
+  // as a state file's unknown keys are: a typo is an error, not a field silently ignored
+  auto j = sc3dof();
+  j["robot"]["nq"] = 3;
+  EXPECT_NE(error_of(j).find("robot.nq: unknown field"), std::string::npos) << error_of(j);
+  j = sc3dof();
+  j["robot"]["links"][1]["masss"] = 1.0;
+  EXPECT_NE(error_of(j).find("robot.links[2].masss: unknown field"), std::string::npos) << error_of(j);
+  j = sc3dof();
+  j["robot"]["joints"][0]["axes"] = nlohmann::json::array({0, 0, 1});
+  EXPECT_NE(error_of(j).find("robot.joints[1].axes: unknown field"), std::string::npos) << error_of(j);
+  j = sc3dof();
+  j["robot"]["base_link"]["Inertia"] = j["robot"]["base_link"]["inertia"];
+  EXPECT_NE(error_of(j).find("robot.base_link.Inertia: unknown field"), std::string::npos) << error_of(j);
+  j = sc3dof();
+  j["robots"] = j["robot"];
+  EXPECT_NE(error_of(j).find("robots: unknown field"), std::string::npos) << error_of(j);
+  EXPECT_TRUE(robot_from_json_text(sc3dof().dump()).ok());  // SPART's own fields all load
+}
+
 TEST(RobotJson, WrongShapeAndType) {
   auto j = sc3dof();
   j["robot"]["links"][0]["inertia"] = {{1, 0}, {0, 1}};

@@ -57,6 +57,7 @@ struct Options {
   bool strict_inertia = false;      ///< load models with the strict mass-property check
   bool with_float = true;           ///< float beside double
   bool pinocchio = true;            ///< beside Pinocchio, when built with it
+  bool progress = true;             ///< count the timed cases on stderr
 };
 
 /// The cases compiled in at fixed sizes (the chain sweep and the generated models), and

@@ -9,6 +9,9 @@ namespace spart::io {
 
 /// True when `name` can name the generated namespace (a C++ identifier, not a keyword).
 bool is_cpp_identifier(const std::string& name);
+/// Why name cannot name the generated namespace (a keyword, a namespace the header uses, not an
+/// identifier, reserved), or "" when it can.
+std::string why_not_cpp_identifier(const std::string& name);
 
 /// A self-contained header defining, in `namespace <name>`:
 ///   num_coordinates, num_links; `template <class Scalar = double> using Model` (the
