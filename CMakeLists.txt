@@ -14,7 +14,10 @@ include(CMakePackageConfigHelpers)
 
 option(SPART_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPART_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
-option(SPART_BUILD_TOOLS "Build the host tools and libraries in src/ (JSON import, CLI)" ${PROJECT_IS_TOP_LEVEL})
+option(SPART_BUILD_TOOLS "Build the host tools in src/ (the spart command, spart bench) with spart::io" ${PROJECT_IS_TOP_LEVEL})
+# spart::io (URDF and JSON import, src/io): with the tools; in a project that adds spart with
+# add_subdirectory, whenever its dependencies are found (nlohmann-json; urdfdom and expat for URDF).
+option(SPART_BUILD_IO "Build spart::io when its dependencies are found (always with SPART_BUILD_TOOLS)" ON)
 option(SPART_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
 option(SPART_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})
 
@@ -43,7 +46,7 @@ if(SPART_GCC_FEWER_COLLECTIONS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 set(SPART_EXPORT_TARGETS spart)
-if(SPART_BUILD_TOOLS)
+if(SPART_BUILD_TOOLS OR SPART_BUILD_IO)
   add_subdirectory(src)
 endif()
 if(SPART_BUILD_EXAMPLES)

@@ -1,5 +1,26 @@
 # Host-side code: may use nlohmann-json, urdfdom, CLI11. Never part of the core.
-find_package(nlohmann_json 3 REQUIRED)
+# With the tools (the top-level build), spart::io and its dependencies are required. As a
+# sub-project without them, spart::io is built when nlohmann-json is found, with URDF import when
+# urdfdom and expat are too, and skipped with a message otherwise.
+if(SPART_BUILD_TOOLS)
+  find_package(nlohmann_json 3 REQUIRED)
+else()
+  find_package(nlohmann_json 3 QUIET)
+  if(NOT nlohmann_json_FOUND)
+    message(STATUS "spart: nlohmann-json not found (Debian: nlohmann-json3-dev): spart::io is not built")
+    return()
+  endif()
+  if(NOT DEFINED SPART_WITH_URDF)
+    find_package(urdfdom CONFIG QUIET)
+    find_package(EXPAT QUIET)
+    if(urdfdom_FOUND AND EXPAT_FOUND)
+      set(SPART_WITH_URDF ON CACHE BOOL "spart::io reads URDF files (urdfdom)")
+    else()
+      message(STATUS "spart: urdfdom or expat not found (Debian: liburdfdom-dev libexpat1-dev): spart::io reads JSON only")
+      set(SPART_WITH_URDF OFF CACHE BOOL "spart::io reads URDF files (urdfdom)")
+    endif()
+  endif()
+endif()
 # OFF: spart::io reads and writes JSON only (no URDF, no load_model_file, no `spart` command),
 # for builds where urdfdom is not available for the target, e.g. the aarch64 test suite.
 option(SPART_WITH_URDF "spart::io reads URDF files (urdfdom)" ON)
@@ -36,6 +57,9 @@ if(SPART_INSTALL)
   install(DIRECTORY io/include/spart DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 set(SPART_EXPORT_TARGETS ${SPART_EXPORT_TARGETS} spart_io PARENT_SCOPE)
+if(NOT SPART_BUILD_TOOLS)
+  return()  # spart::io alone
+endif()
 
 # `spart bench` (docs/performance.md): a library the command links.
 option(SPART_BUILD_BENCH "Build `spart bench` (needs Google Benchmark)" ON)

@@ -54,6 +54,7 @@ endforeach()
 
 # The header-only core as a sub-project (its tests and tools stay off); Eigen from the host.
 set(Eigen3_DIR /usr/share/eigen3/cmake CACHE PATH "Eigen's CMake config (header-only, the host's)")
+set(SPART_BUILD_IO OFF CACHE BOOL "" FORCE)  # the images use the core only
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. spart)
 include(${CMAKE_CURRENT_SOURCE_DIR}/../embedded/spart_image.cmake)
 

@@ -8,7 +8,7 @@ if(rc)
 endif()
 foreach(mode package subdirectory)
   execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/${mode}
-      -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DMODE=${mode} -DSPART_SOURCE=${SOURCE_DIR}
+      -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DMODE=${mode} -DSPART_SOURCE=${SOURCE_DIR} -DEXPECT_IO=ON
       "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}"
       -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
     RESULT_VARIABLE rc)
