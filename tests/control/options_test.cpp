@@ -1,9 +1,9 @@
 // The controllers' options are checked when a controller is built: runtime-sized options set as
-// the docs show work (a URDF arm held in the RK4 plant by computed torque), and options of the
+// the docs show work (kuka_iiwa loaded through spart::io, held in the RK4 plant by computed
+// torque), and options of the
 // wrong size or meaning are refused with a message naming the option, after which every call
 // gives no command (false, NaN) instead of a silent zero.
-#include "../support/paths.hpp"
-#include "spart/io/urdf.hpp"
+#include "../support/reference.hpp"
 #include "spart/spart.hpp"
 
 #include <gtest/gtest.h>
@@ -16,11 +16,9 @@ namespace {
 
 using ModelX = Model<double, Dynamic, Dynamic>;
 
-ModelX kuka() {
-  auto loaded = io::model_from_urdf_file(data_dir() + "/models/kuka_iiwa.urdf");
-  EXPECT_TRUE(loaded.ok()) << loaded.error;
-  return loaded.value.model;
-}
+/// kuka_iiwa (7 joints) as a user loads it at run time: SPART's struct of its URDF, read by
+/// spart::io (the URDF reader is not in every build; the struct reader is).
+ModelX kuka() { return load_reference("kuka_iiwa").robot.model; }
 
 bool all_nan(const Eigen::VectorXd& v) { return v.size() > 0 && v.array().isNaN().all(); }
 
@@ -31,8 +29,8 @@ bool all_nan(const Eigen::VectorXd& v) { return v.size() > 0 && v.array().isNaN(
   return ::testing::AssertionSuccess();
 }
 
-TEST(ControllerOptions, RuntimeSizedComputedTorqueHoldsAUrdfArm) {
-  // The program a user writes from docs/control.md: load a URDF, hold a pose with computed
+TEST(ControllerOptions, RuntimeSizedComputedTorqueHoldsALoadedArm) {
+  // The program a user writes from docs/control.md: load a model, hold a pose with computed
   // torque on a free-floating base, 1 s of the RK4 plant at 1 kHz from a 0.05 rad error.
   const ModelX model = kuka();
   const int n = model.num_coordinates();
@@ -147,7 +145,7 @@ TEST(ControllerOptions, ResolvedMotionRateRefusesRateLimitsOfTheWrongSize) {
 }
 
 TEST(ControllerOptions, EveryControllerRunsOnARuntimeSizedModel) {
-  // Options set as docs/control.md shows, on a URDF arm (7 joints): every command finite.
+  // Options set as docs/control.md shows, on a loaded arm (7 joints): every command finite.
   const ModelX model = kuka();
   const int n = model.num_coordinates(), tip = model.num_links();
   KinematicsData<double, Dynamic, Dynamic> kin(model);
