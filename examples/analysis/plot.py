@@ -20,6 +20,7 @@ import tempfile
 
 BASE_SIDE = 0.75  # m (SPART paper Table 2)
 PATH_START = (0.161, -0.694, -0.007, 1.578)  # spart-analysis straight-paths' default start
+ELLIPSE_JOINTS = (0.3, 1.2, 0.9)  # spart-analysis manipulability's default for 3 links [rad]
 
 
 def read(path):
@@ -35,9 +36,11 @@ def run(program, *args):
 
 
 def base_outline(ax, x=0.0, y=0.0, yaw=0.0, **style):
+    """The base's outline, labelled in the legend (style may override the label)."""
     h = BASE_SIDE / 2
     c, s = math.cos(yaw), math.sin(yaw)
     corners = [(h, h), (-h, h), (-h, -h), (h, -h), (h, h)]
+    style.setdefault("label", f"base ({BASE_SIDE} m square)")
     ax.plot([x + c * a - s * b for a, b in corners], [y + s * a + c * b for a, b in corners], **style)
 
 
@@ -83,8 +86,9 @@ def workspace_figure(plt, np, tmp, program, out):
         ax.imshow(np.where(edge > 0, 1.0, np.nan), origin="lower", extent=extent, cmap="gray_r", vmin=0, vmax=1,
                   interpolation="nearest")
         base_outline(ax, color="0.3", lw=1.5)
+        ax.plot([], [], "s", color="0.1", ms=6, label="workspace boundary")
         fig.colorbar(cells, ax=ax, label="km = sqrt(det(J J^T)) [m^2]", shrink=0.8)
-        label(ax, f"{links} links: reachable workspace, base held")
+        label(ax, f"{links} links: reachable workspace, base held", "lower left")
     save(fig, out)
 
 
@@ -97,8 +101,9 @@ def straight_paths_figure(plt, tmp, program, out):
     by_direction = {}
     for r in paths:
         by_direction.setdefault(r["direction"], []).append((float(r["x"]), float(r["y"])))
-    for points in by_direction.values():
-        ax.plot([p[0] for p in points], [p[1] for p in points], color="0.75", lw=0.6)
+    for k, points in enumerate(by_direction.values()):
+        ax.plot([p[0] for p in points], [p[1] for p in points], color="0.75", lw=0.6,
+                label=f"end-effector paths, one per direction ({len(by_direction)})" if k == 0 else None)
     outline = [(float(r["x"]), float(r["y"])) for r in ends]
     outline.append(outline[0])
     ax.plot([p[0] for p in outline], [p[1] for p in outline], color="C0", lw=1.5, label="straight-path boundary")
@@ -115,18 +120,20 @@ def straight_paths_figure(plt, tmp, program, out):
 
 def ellipse_figure(plt, tmp, program, out):
     path = os.path.join(tmp, "ellipse.csv")
-    run(program, "manipulability", "--links", "3", "-o", path)
+    run(program, "manipulability", "--links", "3", "--joints", *map(str, ELLIPSE_JOINTS), "-o", path)
     rows = read(path)
-    fig, ax = plt.subplots(figsize=(6.5, 6), constrained_layout=True)
-    points = arm(ax, rows, color="k", lw=2, ms=4, label="arm (3 links, base held)")
+    fig, ax = plt.subplots(figsize=(6.5, 6.3), constrained_layout=True)
+    q = ", ".join(f"{math.degrees(a):.0f}" for a in ELLIPSE_JOINTS)
+    points = arm(ax, rows, color="k", lw=2, ms=4, label=f"arm, 3 links, q = ({q}) deg")
     ex, ey = points[-1]
-    scale = 0.25
-    for kind, style in (("kinematic", "C0-"), ("static", "C3--")):
+    scale = 0.25  # m of the drawing per unit of the ellipse
+    for kind, style, what in (("kinematic", "C0-", f"end-effector velocity for |qdot| = 1 rad/s, {scale} m per m/s"),
+                              ("static", "C3--", f"end-effector force for |tau| = 1 N m, {scale} m per N")):
         e = [r for r in rows if r["kind"] == kind]
         ax.plot([ex + scale * float(r["x"]) for r in e], [ey + scale * float(r["y"]) for r in e], style,
-                label=f"{kind} ellipse (x {scale} m per unit)")
-    base_outline(ax, color="0.3", lw=1.5)
-    label(ax, "Fixed-base manipulability ellipses of the end-effector", "lower right")
+                label=f"{kind}: {what}")
+    base_outline(ax, color="0.3", lw=1.5, label=f"base, held ({BASE_SIDE} m square)")
+    label(ax, "Fixed-base manipulability ellipses of the end-effector", "upper left")
     save(fig, out)
 
 

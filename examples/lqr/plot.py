@@ -53,9 +53,19 @@ def main():
         c = COLOURS.get(name, None)
         ax.plot([e * 1e3 for e in d["ee_error_x"]], [e * 1e3 for e in d["ee_error_y"]], "-", color=c, lw=1.5,
                 label=f"end-effector, {LABELS.get(name, name)}")
-        ax.plot([e * 1e3 for e in d["base_x"]], [e * 1e3 for e in d["base_y"]], ":", color=c, lw=1.5,
-                label=f"base CoM, {LABELS.get(name, name)}")
+        ax.plot([e * 1e3 for e in d["base_x"]], [e * 1e3 for e in d["base_y"]], "--", color=c, lw=2.2,
+                label=f"base CoM, {LABELS.get(name, name)} (inset, in um)")
     ax.plot([0], [0], "k+", ms=12, label="hold position")
+    # The base moves a hundredth of the end-effector: its paths again, magnified, in an inset.
+    inset = ax.inset_axes([0.6, 0.04, 0.37, 0.3])
+    for name, d in runs.items():
+        inset.plot([e * 1e6 for e in d["base_x"]], [e * 1e6 for e in d["base_y"]], "-", color=COLOURS.get(name, None),
+                   lw=1.6)
+    inset.plot([0], [0], "k+", ms=8)
+    inset.set_title("base CoM [um]", fontsize=8)
+    inset.tick_params(labelsize=7)
+    inset.set_aspect("equal", adjustable="datalim")
+    inset.grid(alpha=0.3)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x from hold [mm]")
     ax.set_ylabel("y from hold [mm]")

@@ -50,8 +50,8 @@ def main():
     n = len(t)
     yaw = [2 * math.atan2(z, w) for z, w in zip(d["base_qz"], d["base_qw"])]
 
-    fig = plt.figure(figsize=(13, 7.5))
-    grid = fig.add_gridspec(4, 2, width_ratios=(1.25, 1), hspace=0.55, wspace=0.22)
+    fig = plt.figure(figsize=(13, 8.5))
+    grid = fig.add_gridspec(5, 2, width_ratios=(1.25, 1), hspace=0.65, wspace=0.22)
     ax = fig.add_subplot(grid[:, 0])
     picks = sorted({round(i * (n - 1) / max(1, args.snapshots - 1)) for i in range(args.snapshots)})
     cmap = plt.get_cmap("viridis")
@@ -62,9 +62,15 @@ def main():
         ax.plot(bx, by, color=colour, lw=1)
         xs = [d[f"j{k}_x"][i] for k in range(1, 5)] + [d["ee_x"][i]]
         ys = [d[f"j{k}_y"][i] for k in range(1, 5)] + [d["ee_y"][i]]
-        ax.plot(xs, ys, "-o", color=colour, lw=2.5, ms=4, label=f"t = {t[i]:.1f} s")
+        ax.plot(xs, ys, "-o", color=colour, lw=2.5, ms=4, label=f"arm at t = {t[i]:.1f} s")
         # the base's pointing axis, towards the end-effector
-        ax.plot([d["base_x"][i], d["ee_x"][i]], [d["base_y"][i], d["ee_y"][i]], ":", color=colour, lw=0.8)
+        ax.plot([d["base_x"][i], d["ee_x"][i]], [d["base_y"][i], d["ee_y"][i]], ":", color=colour, lw=0.8,
+                label="base pointing axis (base CoM to end-effector)" if j == 0 else None)
+    first = picks[0]
+    ax.annotate(f"base ({BASE_SIDE} m square,\nits outline at each time)", (d["base_x"][first], d["base_y"][first]),
+                xytext=(d["base_x"][first] + 0.75 * BASE_SIDE, d["base_y"][first] + 0.4 * BASE_SIDE), textcoords="data",
+                ha="left", fontsize=8,
+                arrowprops=dict(arrowstyle="->", lw=0.6))
     ax.plot(d["ref_x"], d["ref_y"], "k--", lw=1, label="path")
     ax.plot(d["ee_x"], d["ee_y"], "r-", lw=1, label="end-effector")
     ax.plot(d["base_x"], d["base_y"], "b-", lw=1, label="base CoM")
@@ -77,9 +83,9 @@ def main():
 
     deg = 180 / math.pi
     panels = [
-        ("end-effector errors", [("path [mm]", [e * 1e3 for e in d["path_error"]]),
-                                 ("orientation [mdeg]", [e * deg * 1e3 for e in d["orientation_error"]]),
-                                 ("base pointing [mdeg]", [e * deg * 1e3 for e in d["pointing_error"]])]),
+        ("end-effector distance from the path [mm]", [("path error", [e * 1e3 for e in d["path_error"]])]),
+        ("angle errors [mdeg]", [("end-effector orientation", [e * deg * 1e3 for e in d["orientation_error"]]),
+                                 ("base pointing", [e * deg * 1e3 for e in d["pointing_error"]])]),
         ("joint angles [deg] (limits dashed)", [(f"q{k}", [q * deg for q in d[f"q{k}"]]) for k in range(1, 5)]),
         ("joint torques [N m]", [(f"tau{k}", d[f"tau{k}"]) for k in range(1, 5)]),
         ("momentum (stays zero)", [("|p| [kg m/s]", [math.hypot(a, b) for a, b in zip(d["momentum_x"], d["momentum_y"])]),
@@ -89,7 +95,7 @@ def main():
         a = fig.add_subplot(grid[row, 1])
         for label, values in series:
             a.plot(t, values, lw=1.2, label=label)
-        if row == 1:
+        if row == 2:
             for k, lim in enumerate(JOINT_LIMITS_DEG):
                 colour = a.lines[k].get_color()
                 a.axhline(lim, color=colour, ls="--", lw=0.6)
