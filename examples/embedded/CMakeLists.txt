@@ -33,14 +33,7 @@ spart_image(spart_controller main.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected.hpp)
 spart_image(spart_cost cost.cpp)
 
 enable_testing()
-# No compile depends on where the clone is, so that the compiler cache serves these objects to
-# every clone (docs/testing.md, "The compiler cache").
-if(CMAKE_GENERATOR STREQUAL "Ninja")
-  get_filename_component(spart_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-  add_test(NAME spart_embedded_${SPART_ARM_QEMU_MACHINE}_objects_independent_of_the_clone
-    COMMAND ${CMAKE_COMMAND} -DBUILD_NINJA=${CMAKE_BINARY_DIR}/build.ninja -DSOURCE_DIR=${spart_root}
-      -P ${spart_root}/tests/ccache/independent_of_the_clone.cmake)
-endif()
+spart_image_objects_test(spart_embedded_${SPART_ARM_QEMU_MACHINE}_objects_independent_of_the_clone)
 # The image on QEMU's board: its exit status (0 = outcome matches the host's) decides.
 add_test(NAME spart_controller_${SPART_ARM_QEMU_MACHINE} COMMAND spart_controller)
 set_tests_properties(spart_controller_${SPART_ARM_QEMU_MACHINE} PROPERTIES TIMEOUT 120

@@ -3,6 +3,16 @@
 # Scalar), for the bare-metal images and the FreeRTOS ones (examples/freertos).
 set(SPART_EMBEDDED_DIR ${CMAKE_CURRENT_LIST_DIR})
 
+# A test that no compile of this build depends on where the clone is, so that the compiler cache
+# serves its objects to every clone (docs/testing.md, "The compiler cache").
+function(spart_image_objects_test name)
+  if(CMAKE_GENERATOR STREQUAL "Ninja")
+    get_filename_component(root ${SPART_EMBEDDED_DIR}/../.. ABSOLUTE)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DBUILD_NINJA=${CMAKE_BINARY_DIR}/build.ninja -DSOURCE_DIR=${root}
+      -P ${root}/tests/ccache/independent_of_the_clone.cmake)
+  endif()
+endfunction()
+
 function(spart_image target)
   add_executable(${target} ${ARGN} ${SPART_EMBEDDED_DIR}/startup.cpp)
   set_target_properties(${target} PROPERTIES SUFFIX .elf)

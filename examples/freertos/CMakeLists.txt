@@ -68,14 +68,7 @@ target_include_directories(spart_freertos PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spart_freertos PRIVATE freertos_kernel)
 
 enable_testing()
-# No compile depends on where the clone is, so that the compiler cache serves these objects to
-# every clone (docs/testing.md, "The compiler cache").
-if(CMAKE_GENERATOR STREQUAL "Ninja")
-  get_filename_component(spart_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-  add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_objects_independent_of_the_clone
-    COMMAND ${CMAKE_COMMAND} -DBUILD_NINJA=${CMAKE_BINARY_DIR}/build.ninja -DSOURCE_DIR=${spart_root}
-      -P ${spart_root}/tests/ccache/independent_of_the_clone.cmake)
-endif()
+spart_image_objects_test(spart_freertos_${SPART_ARM_QEMU_MACHINE}_objects_independent_of_the_clone)
 # The same image at several emulated clocks (QEMU -icount shift=N: 2^N ns per instruction, so
 # 1000 / 2^N MIPS). Each run passes only with every deadline met, the host's outcome, every
 # stack margin >= 25 % and status 0; at the slow clock (where the plant cannot keep 1 kHz) the
