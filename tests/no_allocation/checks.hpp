@@ -193,7 +193,10 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   const int nb = model.num_bodies() - 1;
   spart::Vector6<Scalar> twist = spart::Vector6<Scalar>::Constant(Scalar(0.01)), zero6 = spart::Vector6<Scalar>::Zero();
   ok = controllers.rmrc(model, kin, dyn, twist, zero6).allFinite() && ok;
-  ok = controllers.drm(model, kin, dyn, zero6, twist, zero6).allFinite() && ok;
+  // the maneuver imposes at most 9 rows (drm_options): on a longer arm its options are refused and
+  // its call gives NaN, which is checked too (the refused path allocates nothing either)
+  const auto& drm_rates = controllers.drm(model, kin, dyn, zero6, twist, zero6);
+  ok = (controllers.drm.valid() ? drm_rates.allFinite() : drm_rates.array().isNaN().all()) && ok;
   ok = controllers.map.update(model, kin, dyn, nb, kin.r[static_cast<std::size_t>(nb)]) && ok;
   ok = controllers.transpose(model, kin, dyn, R0, r0, twist).allFinite() && ok;
   ok = controllers.computed(model, kin, dyn, qm, um, umdot, qm, wF0, wFm) && ok;
