@@ -16,7 +16,8 @@ option(SPART_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(SPART_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(SPART_BUILD_TOOLS "Build the host tools in src/ (the spart command, spart bench) with spart::io" ${PROJECT_IS_TOP_LEVEL})
 # spart::io (URDF and JSON import, src/io): with the tools; in a project that adds spart with
-# add_subdirectory, whenever its dependencies are found (nlohmann-json; urdfdom and expat for URDF).
+# add_subdirectory, whenever its dependencies are found (nlohmann-json; urdfdom and expat for URDF),
+# compiled only when a target of that project links it.
 option(SPART_BUILD_IO "Build spart::io when its dependencies are found (always with SPART_BUILD_TOOLS)" ON)
 option(SPART_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
 option(SPART_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})

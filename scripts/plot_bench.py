@@ -35,7 +35,9 @@ NO_PINOCCHIO = {"id_floating": "no Pinocchio counterpart\n(floating-base inverse
 
 def machine_line(machine: dict) -> str:
     parts = [f"{machine.get('cpu', '?')}, {machine.get('num_cpus', '?')} CPUs at {machine.get('mhz_per_cpu', '?')} MHz",
-             f"GCC {machine['compiler']}" if "compiler" in machine else None,
+             # __VERSION__: GCC's is the bare number, clang's names itself
+             (f"GCC {machine['compiler']}" if machine["compiler"][:1].isdigit() else machine["compiler"])
+             if machine.get("compiler") else None,
              machine.get("flags"), f"Eigen {machine['eigen']}" if "eigen" in machine else None,
              f"Pinocchio {machine['pinocchio']}" if machine.get("pinocchio") else None,
              f"spart {machine['spart']}" if "spart" in machine else None, machine.get("date", "")[:10] or None]
@@ -84,15 +86,20 @@ def main() -> None:
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         ax.yaxis.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
-        ax.set_xlabel("joints n")
         ax.set_ylabel("µs per call")
+    for i, ax in enumerate(list(axes.flat)[:len(algos)]):
+        if i + cols < len(algos):  # a panel below it carries the x axis's labels
+            ax.tick_params(labelbottom=False)
+        else:
+            ax.tick_params(labelbottom=True)
+            ax.set_xlabel("joints n")
     for ax in list(axes.flat)[len(algos):]:
         ax.set_visible(False)
     axes.flat[0].legend(fontsize=8, loc="lower right")
     title = "spart bench" + (f": {args.title}" if args.title else "") + \
             ", serial chains on a floating base (fastest of the rounds)"
     fig.suptitle(title + ("\n" + machine_line(machine) if machine else ""), fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.96 if machine else 0.98))
     fig.savefig(args.target, dpi=110)
     print(f"plot_bench.py: wrote {args.target}")
 

@@ -119,7 +119,7 @@ Loaded<std::string> generate_model_header(const NamedModel& named, const std::st
   const ModelXd& m = named.model;
   const int nq = m.num_coordinates(), nb = m.num_links();
   if (const std::string why = why_not_cpp_identifier(name); !why.empty())
-    result.error = "--name: " + why + " (it names the generated namespace)";
+    result.error = why + " (it names the generated namespace)";
   else if (nq < 1) result.error = "the model has no moving joint: spart's fixed-size algorithms need at least one (use the runtime-sized model)";
   else if (named.body_names.size() != static_cast<std::size_t>(nb + 1) || named.joint_names.size() != static_cast<std::size_t>(nb + 1))
     result.error = "the names do not match the model's bodies";

@@ -120,7 +120,9 @@ Loaded<Inputs> inputs_from_json(const nlohmann::json& j, const ModelXd& model) {
   }
   // The same rule as a model's fixed rotations (spart/model/validate.hpp): finite, R0^T R0 = 1
   // within sqrt(epsilon), det +1.
-  if (spart::detail::check_rotation(Eigen::Matrix3d(s.R0)) != ErrorCode::none) {
+  if (!s.R0.allFinite()) {
+    result.error = "state: 'R0' is not finite";
+  } else if (spart::detail::check_rotation(Eigen::Matrix3d(s.R0)) != ErrorCode::none) {
     char detail[160];
     std::snprintf(detail, sizeof detail, "max |R0^T R0 - 1| = %.3g (at most %.1e), det R0 = %.6g (must be +1)",
                   (s.R0.transpose() * s.R0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),

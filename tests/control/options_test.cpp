@@ -1,8 +1,7 @@
 // The controllers' options are checked when a controller is built: runtime-sized options set as
 // the docs show work (kuka_iiwa loaded through spart::io, held in the RK4 plant by computed
-// torque), and options of the
-// wrong size or meaning are refused with a message naming the option, after which every call
-// gives no command (false, NaN) instead of a silent zero.
+// torque), and options of the wrong size or meaning are refused with a message naming the
+// option, after which every call gives no command (false, NaN) instead of a silent zero.
 #include "../support/reference.hpp"
 #include "spart/spart.hpp"
 
@@ -77,6 +76,7 @@ TEST(ControllerOptions, ComputedTorqueRefusesOptionsOfTheWrongSize) {
   const Matrix6N<double, Dynamic> no_wrenches = Matrix6N<double, Dynamic>::Zero(6, model.num_links());
   EXPECT_FALSE(control(model, kin, dyn, q, q, q, q, Vector6<double>::Zero(), no_wrenches));
   EXPECT_TRUE(all_nan(control.torques()));
+  EXPECT_TRUE(control.base_acceleration().array().isNaN().all());
   EXPECT_FALSE(control.base_reaction(model, kin, dyn, Vector6<double>::Zero(), q, q, q, q, Vector6<double>::Zero(),
                                      no_wrenches));
   EXPECT_TRUE(control.base_force().array().isNaN().all());
@@ -126,6 +126,9 @@ TEST(ControllerOptions, ResolvedMotionRateRefusesRateLimitsOfTheWrongSize) {
   EXPECT_FALSE(refused.ok());
 
   // Built from the model, as docs/control.md shows: the limit holds.
+  ResolvedMotionRateOptions<double, Dynamic> rmrc_options(model, 0.5);  // max_rate for every joint
+  rmrc_options.max_rate(0) = 0.2;                                        // and one of them
+  EXPECT_EQ((ResolvedMotionRate<double, Dynamic, Dynamic>(model, rmrc_options).error()), nullptr);
   ResolvedMotionRateOptions<double, Dynamic> sized(model, 0.5);
   sized.body = model.num_links();
   ResolvedMotionRate<double, Dynamic, Dynamic> rmrc(model, sized);

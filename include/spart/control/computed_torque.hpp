@@ -60,9 +60,8 @@ class ComputedTorque {
     command_.setZero(nq);
     torques_.setZero(nq);
     if (error_) {
-      options_.stiffness.setZero(nq);
-      options_.damping.setZero(nq);
       torques_.setConstant(detail::no_command<Scalar>());
+      base_acceleration_.setConstant(detail::no_command<Scalar>());
     }
   }
 
@@ -99,7 +98,7 @@ class ComputedTorque {
     reference(kin, q, q_des, qdot_des, qddot_des);
     base_acceleration_ = u0dot_des;
     inverse_dynamics(model, kin, dyn, u0dot_des, command_, wF0, wFm, base_force_, torques_);
-    return true;
+    return base_force_.allFinite() && torques_.allFinite();  // false for non-finite input
   }
 
   const VectorN<Scalar, N>& torques() const noexcept { return torques_; }

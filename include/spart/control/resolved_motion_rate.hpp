@@ -66,11 +66,7 @@ class ResolvedMotionRate {
       : options_(options), error_(check(model, options)), map_(model) {
     rates_.setZero(model.num_coordinates());
     A_.setZero(6, model.num_coordinates());
-    if (error_) {
-      options_ = Options();
-      options_.max_rate.setConstant(model.num_coordinates(), std::numeric_limits<Scalar>::infinity());
-      rates_.setConstant(detail::no_command<Scalar>());
-    }
+    if (error_) rates_.setConstant(detail::no_command<Scalar>());  // the calls return before using the options
   }
 
   /// nullptr when the options were accepted; else why they were refused (check()).

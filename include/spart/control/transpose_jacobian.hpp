@@ -51,10 +51,7 @@ class TransposeJacobian {
   TransposeJacobian(const Model<Scalar, N, NB>& model, const Options& options)
       : options_(options), error_(check(model, options)), map_(model) {
     torques_.setZero(model.num_coordinates());
-    if (error_) {
-      options_ = Options();
-      torques_.setConstant(detail::no_command<Scalar>());
-    }
+    if (error_) torques_.setConstant(detail::no_command<Scalar>());  // the calls return before using the options
   }
 
   /// nullptr when the options were accepted; else why they were refused (check()).
