@@ -193,9 +193,8 @@ void check_derivatives(const ModelXd& m, const Converted& c, const State& s, con
 }
 
 /// spart and Pinocchio on one state: the same poses, H, C u, inverse and forward dynamics, and
-/// end-effector velocity. Bound: 1e-12 relative. Measured (bound set to 0, before the hot-path
-/// changes of issue 8): at most 3.9e-15 over every chain and model of the bench, 5e-16 for poses;
-/// a modelling mismatch gives differences of order 1.
+/// end-effector velocity. Bound: 1e-12 relative; a modelling mismatch gives differences of order 1
+/// (the differences measured are in docs/performance.md).
 void check_agreement(const ModelXd& m, const Converted& c, const State& s, const std::string& name,
                      std::vector<std::string>& errors) {
   constexpr double bound = 1e-12;

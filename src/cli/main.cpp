@@ -1,7 +1,8 @@
 // spart: the command line (docs/cli.md).
 //   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
 //   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
-//   spart linearize MODEL --state STATE.json --dt H [--integrator rk4|euler]  x_next, A, B of one step
+//   spart linearize MODEL --state STATE.json --dt H [--integrator rk4|semi-implicit-euler]
+//                   [--floating-base]                 x_next, A, B of one step
 //   spart codegen MODEL --name NAME -o FILE.hpp      a header that builds the fixed-size model
 //   spart bench [--model FILE] [--filter RE] [--json|--csv]  timings (docs/performance.md)
 // MODEL is a URDF file (.urdf, docs/urdf.md) or a SPART robot struct as JSON (the layout of
@@ -252,17 +253,20 @@ int eval(const std::string& model_path, const spart::io::UrdfOptions& options, c
 }
 
 int linearize(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path, double h,
-              const std::string& integrator) {
+              const std::string& integrator, bool floating_base) {
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
   spart::io::Inputs inputs;
   if (!read_state(state_path, named.model, inputs)) return kBadInput;
-  const auto out = spart::io::linearize_to_json(named.model, inputs, h,
-                                                integrator == "euler" ? spart::StepIntegrator::semi_implicit_euler
-                                                                      : spart::StepIntegrator::rk4);
+  const bool euler = integrator == "semi-implicit-euler" || integrator == "euler";  // euler: the older name
+  auto out = spart::io::linearize_to_json(named.model, inputs, h,
+                                          euler ? spart::StepIntegrator::semi_implicit_euler : spart::StepIntegrator::rk4);
   if (!out.ok()) {
     std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), out.error.c_str());
     return kBadInput;
+  }
+  if (floating_base) {  // the base is not actuated: B with respect to the joint torques alone
+    for (auto& row : out.value["B"]) row.erase(row.begin(), row.begin() + 6);
   }
   std::cout << out.value.dump() << "\n";
   return finish_output();
@@ -351,9 +355,13 @@ int main(int argc, char** argv) {
   linearize_cmd->add_option("MODEL", model, model_help)->required();
   linearize_cmd->add_option("--state", state, "state in SPART's names (R0 r0 qm u0 um tau0 taum wF0 wFm)")->required();
   linearize_cmd->add_option("--dt", dt, "step length (s, > 0)")->required()->check(positive_seconds());
-  linearize_cmd->add_option("--integrator", integrator, "rk4 (the plant's step) or euler (semi-implicit)")
-      ->check(CLI::IsMember({"rk4", "euler"}))
+  bool floating_base = false;
+  linearize_cmd->add_option("--integrator", integrator,
+                            "rk4 (the plant's step) or semi-implicit-euler (euler is the same)")
+      ->check(CLI::IsMember({"rk4", "semi-implicit-euler", "euler"}))
       ->capture_default_str();
+  linearize_cmd->add_flag("--floating-base", floating_base,
+                          "a free-floating base: B has the joint-torque columns only (the base force is not an input)");
   mass_property_flags(linearize_cmd, urdf.strict_mass_properties);
   linearize_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
@@ -398,7 +406,7 @@ int main(int argc, char** argv) {
   try {
     if (info_cmd->parsed()) return info(model, urdf, json);
     if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
-    if (linearize_cmd->parsed()) return linearize(model, urdf, state, dt, integrator);
+    if (linearize_cmd->parsed()) return linearize(model, urdf, state, dt, integrator, floating_base);
 #ifdef SPART_HAVE_BENCH
     if (bench_cmd->parsed()) {
       if (json && bench_csv) {

@@ -149,7 +149,8 @@ const std::vector<std::string>& output_keys() {
       "I0",    "Im",    "M0_tilde", "Mm_tilde", "H0", "H0m",  "Hm",      "C0",      "C0m",       "Cm0",
       "Cm",    "N",     "Ndot",  "r_com", "J0",    "Jm",     "J0dot",   "Jmdot",   "tau0_ID",   "taum_ID",
       "taum_FID", "u0dot_FID", "u0dot_FD", "umdot_FD", "Hinv",
-      "dtau_dq", "dtau_du", "dtau_dudot", "dudot_dq", "dudot_du", "dudot_dtau"};
+      "dtau_dq", "dtau_du", "dtau_dudot", "dudot_dq", "dudot_du", "dudot_dtau",
+      "ok_FD", "ok_FID", "ok_Hinv", "ok_dudot"};
   return keys;
 }
 
@@ -168,7 +169,10 @@ Loaded<nlohmann::json> outputs_to_json(const Outputs& outputs, const std::vector
       for (const Eigen::MatrixXd& m : s->second) list.push_back(matrix_json(m));
       result.value[key] = std::move(list);
     } else if (const auto m = outputs.mat.find(key); m != outputs.mat.end()) {
-      result.value[key] = matrix_json(m->second);
+      if (key.rfind("ok_", 0) == 0)  // a call's success flag: true or false
+        result.value[key] = m->second.size() == 1 && m->second(0, 0) != 0.0;
+      else
+        result.value[key] = matrix_json(m->second);
     } else {
       result.value[key] = nlohmann::json::array();  // a stack of no links
     }

@@ -127,9 +127,14 @@ TEST(SpartEval, DerivativesKeys) {
   const char* base_state = R"("qm": [0.1, -0.4, 0.3], "u0": [0.1, 0, 0.2, 0, 0.1, 0], "um": [0.2, -0.1, 0.3], "taum": [0.5, -0.2, 0.1])";
   const std::string state = write_temp("deriv.json", std::string("{") + base_state + "}");
   const ProgramRun r = spart("eval '" + model + "' --state '" + state +
-                             "' --what dtau_dq,dtau_du,dtau_dudot,dudot_dq,dudot_du,dudot_dtau,H0,H0m,Hm,u0dot_FD,umdot_FD");
+                             "' --what dtau_dq,dtau_du,dtau_dudot,dudot_dq,dudot_du,dudot_dtau,H0,H0m,Hm,u0dot_FD,umdot_FD,"
+                             "ok_FD,ok_FID,ok_Hinv,ok_dudot");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json out = nlohmann::json::parse(r.out);
+  for (const char* flag : {"ok_FD", "ok_FID", "ok_Hinv", "ok_dudot"}) {  // the calls' success, as booleans
+    ASSERT_TRUE(out[flag].is_boolean()) << flag << ": " << out[flag].dump();
+    EXPECT_TRUE(out[flag].get<bool>()) << flag;
+  }
   for (const char* key : {"dtau_dq", "dtau_du", "dtau_dudot", "dudot_dq", "dudot_du", "dudot_dtau"}) {
     ASSERT_EQ(matrix(out[key]).rows(), 9) << key;
     ASSERT_EQ(matrix(out[key]).cols(), 9) << key;
@@ -191,6 +196,20 @@ TEST(SpartLinearize, OneStepAndItsLinearization) {
   const ProgramRun d = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05");
   const ProgramRun k = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --integrator rk4");
   EXPECT_EQ(d.out, k.out);
+  // semi-implicit-euler is the name, euler the same step
+  const ProgramRun named = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --integrator semi-implicit-euler");
+  const ProgramRun alias = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --integrator euler");
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_EQ(named.out, alias.out);
+  // a free-floating base: B keeps the joint-torque columns, the last n of the flying base's
+  const ProgramRun floating = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 --floating-base");
+  ASSERT_EQ(floating.status, 0) << floating.err;
+  const Eigen::MatrixXd B_floating = matrix(nlohmann::json::parse(floating.out)["B"]);
+  const Eigen::MatrixXd B = matrix(nlohmann::json::parse(d.out)["B"]);
+  ASSERT_EQ(B_floating.rows(), 18);
+  ASSERT_EQ(B_floating.cols(), 3);
+  EXPECT_EQ(B_floating, B.rightCols(3));
+  EXPECT_EQ(nlohmann::json::parse(floating.out)["A"], nlohmann::json::parse(d.out)["A"]);
 }
 
 TEST(SpartLinearize, BadInputAndUsage) {
