@@ -77,31 +77,26 @@ spart_ccache_setup() {
   SPART_CMAKE_C_LAUNCHER=("-DCMAKE_C_COMPILER_LAUNCHER=$launcher")
 }
 
-# The cache's counters, to report a run's share: spart_ccache_counts prints "hits misses" of the
-# cache so far (0 0 when it cannot be read); spart_ccache_report START_HITS START_MISSES prints
+# The cache's counters, to report a run's share: spart_ccache_counts prints "hits misses MiB" of the
+# cache so far (0 0 0 when it cannot be read); spart_ccache_report START_HITS START_MISSES prints
 # the run's. Neither fails (the report runs in scripts/test's exit trap).
 spart_ccache_counts() {
   local stats
   if [ "${SPART_CCACHE:-0}" != 1 ] || ! stats=$(ccache --print-stats 2>/dev/null); then
-    echo "0 0"
+    echo "0 0 0"
     return 0
   fi
   awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
-    $1 == "cache_miss" { m += $2 } END { print h + 0, m + 0 }' <<<"$stats"
+    $1 == "cache_miss" { m += $2 } $1 == "cache_size_kibibyte" { k = $2 }
+    END { printf "%d %d %.0f\n", h, m, k / 1024 }' <<<"$stats"
 }
 spart_ccache_report() {
-  local stats hits misses size
+  local hits misses size
   if [ "${SPART_CCACHE:-0}" != 1 ]; then
     echo "spart: compiler cache: off"
     return 0
   fi
-  if ! stats=$(ccache --print-stats 2>/dev/null); then
-    echo "spart: compiler cache: its counters could not be read ($CCACHE_DIR)"
-    return 0
-  fi
-  read -r hits misses size < <(awk -F'\t' '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h += $2 }
-    $1 == "cache_miss" { m += $2 } $1 == "cache_size_kibibyte" { k = $2 }
-    END { printf "%d %d %.0f\n", h, m, k / 1024 }' <<<"$stats")
+  read -r hits misses size < <(spart_ccache_counts)
   hits=$((hits - ${1:-0})) misses=$((misses - ${2:-0}))
   if [ $((hits + misses)) -eq 0 ]; then
     echo "spart: compiler cache: nothing compiled ($CCACHE_DIR: $size MiB, limit $CCACHE_MAXSIZE)"

@@ -245,7 +245,7 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
         input << tau0(2), tau0(3), tau0(4), computed_torque.torques();  // the table's actuators only
       }
       ++sum.control_steps;
-      if (!input.allFinite() || (method == Method::computed_torque && !reacted)) {
+      if (!reacted || !input.allFinite()) {
         sum.error = std::string(name(method)) + " controller failed at t = " + std::to_string(t) + " s";
         break;
       }

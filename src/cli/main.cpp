@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -141,52 +142,42 @@ void print_info(const nlohmann::json& d) {
               d["mass"].get<double>());
   // Columns as wide as their longest entry; coordinates numbered from 0, as in --json and C++.
   // Limits in the joint's units: rad, rad/s, N m (revolute) or m, m/s, N (prismatic).
-  struct Row {
-    std::string body, name, parent, joint, type, axis, q, mass, limits;
+  // Each row: body, name, parent, joint, type, axis, q, mass, and the limits last (not padded).
+  using Row = std::array<std::string, 9>;
+  std::vector<Row> rows = {{"body", "name", "parent", "joint", "type", "axis", "q", "mass [kg]",
+                            "limits: lower upper [rad|m], velocity [rad/s|m/s], effort [N m|N]"}};
+  const auto format = [](const char* f, double v) {
+    char text[64];
+    std::snprintf(text, sizeof text, f, v);
+    return std::string(text);
   };
-  std::vector<Row> rows;
-  rows.push_back({"body", "name", "parent", "joint", "type", "axis", "q", "mass [kg]",
-                  "limits: lower upper [rad|m], velocity [rad/s|m/s], effort [N m|N]"});
   for (const auto& b : d["bodies"]) {
-    Row r;
-    r.body = std::to_string(b["index"].get<int>());
-    r.name = b["name"].get<std::string>();
-    r.parent = std::to_string(b["parent"].get<int>());
-    char mass[32];
-    std::snprintf(mass, sizeof mass, "%.6g", b["mass"].get<double>());
-    r.mass = mass;
+    Row r{std::to_string(b["index"].get<int>()), b["name"].get<std::string>(), std::to_string(b["parent"].get<int>()),
+          "(base)", "", "", "", format("%.6g", b["mass"].get<double>()), ""};
     if (b.contains("joint")) {
       const auto& j = b["joint"];
       const auto& a = j["axis"];
-      char axis[64];
-      std::snprintf(axis, sizeof axis, "(%.3g, %.3g, %.3g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
       const int q = j["coordinate"].get<int>();
-      r.joint = j["name"].get<std::string>();
-      r.type = j["type"].get<std::string>();
-      r.axis = axis;
-      r.q = q < 0 ? "-" : std::to_string(q);
+      r[3] = j["name"].get<std::string>();
+      r[4] = j["type"].get<std::string>();
+      r[5] = "(" + format("%.3g", a[0].get<double>()) + ", " + format("%.3g", a[1].get<double>()) + ", " +
+             format("%.3g", a[2].get<double>()) + ")";
+      r[6] = q < 0 ? "-" : std::to_string(q);
       for (const char* k : {"lower", "upper", "velocity", "effort"}) {
         const auto& v = j["limits"][k];
-        char value[32];
-        if (v.is_null()) std::snprintf(value, sizeof value, "%s", std::string(k) == "lower" ? "-inf" : "inf");
-        else std::snprintf(value, sizeof value, "%g", v.get<double>());
-        r.limits += (r.limits.empty() ? "" : " ") + std::string(value);
+        r[8] += (r[8].empty() ? "" : " ") + (v.is_null() ? std::string(std::string(k) == "lower" ? "-inf" : "inf")
+                                                         : format("%g", v.get<double>()));
       }
-    } else {
-      r.joint = "(base)";
     }
     rows.push_back(std::move(r));
   }
-  std::size_t w[8] = {};
+  std::array<std::size_t, 8> width{};
+  for (const Row& r : rows)
+    for (std::size_t c = 0; c < width.size(); ++c) width[c] = std::max(width[c], r[c].size());
   for (const Row& r : rows) {
-    const std::string* cells[8] = {&r.body, &r.name, &r.parent, &r.joint, &r.type, &r.axis, &r.q, &r.mass};
-    for (int c = 0; c < 8; ++c) w[c] = std::max(w[c], cells[c]->size());
-  }
-  for (const Row& r : rows) {
-    const std::string* cells[8] = {&r.body, &r.name, &r.parent, &r.joint, &r.type, &r.axis, &r.q, &r.mass};
     std::string line;
-    for (int c = 0; c < 8; ++c) line += *cells[c] + std::string(w[c] - cells[c]->size() + 1, ' ');
-    line += r.limits;
+    for (std::size_t c = 0; c < width.size(); ++c) line += r[c] + std::string(width[c] - r[c].size() + 1, ' ');
+    line += r[8];
     while (!line.empty() && line.back() == ' ') line.pop_back();
     std::printf("%s\n", line.c_str());
   }
@@ -258,7 +249,7 @@ int linearize(const std::string& model_path, const spart::io::UrdfOptions& optio
   if (!load_model(model_path, options, named)) return kBadInput;
   spart::io::Inputs inputs;
   if (!read_state(state_path, named.model, inputs)) return kBadInput;
-  const bool euler = integrator == "semi-implicit-euler" || integrator == "euler";  // euler: the older name
+  const bool euler = integrator != "rk4";  // semi-implicit-euler, or euler, its older name (CLI11 checked the set)
   auto out = spart::io::linearize_to_json(named.model, inputs, h,
                                           euler ? spart::StepIntegrator::semi_implicit_euler : spart::StepIntegrator::rk4);
   if (!out.ok()) {

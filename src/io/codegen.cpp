@@ -112,8 +112,6 @@ std::string why_not_cpp_identifier(const std::string& name) {
   return "";
 }
 
-bool is_cpp_identifier(const std::string& name) { return why_not_cpp_identifier(name).empty(); }
-
 Loaded<std::string> generate_model_header(const NamedModel& named, const std::string& name, const std::string& source) {
   Loaded<std::string> result;
   const ModelXd& m = named.model;

@@ -76,23 +76,31 @@ Loaded<Inputs> inputs_from_json(const nlohmann::json& j, const ModelXd& model) {
   s.wF0.setZero();
   s.tau0.setZero();
   s.wFm.setZero(6, nl);
+  // A size that comes from the model, said in words in a size error.
+  const auto count = [](Eigen::Index k, const char* one, const char* many) {
+    return k == 0 ? std::string("no ") + many : std::to_string(k) + " " + (k == 1 ? one : many);
+  };
+  const std::string per_coordinate = " (the model has " + count(nq, "joint coordinate", "joint coordinates") + ")";
+  const std::string per_link = " (the model has " + count(nl, "link", "links") + ": one wrench column each)";
+  const std::string fixed_size;
   struct Field {
     const char* key;
     Eigen::Index rows, cols;
+    const std::string& size_note;
     std::function<void(const Eigen::MatrixXd&)> store;
   };
   const Field fields[] = {
-      {"R0", 3, 3, [&](const Eigen::MatrixXd& m) { s.R0 = m; }},
-      {"r0", 3, 1, [&](const Eigen::MatrixXd& m) { s.r0 = m; }},
-      {"qm", nq, 1, [&](const Eigen::MatrixXd& m) { s.qm = m; }},
-      {"um", nq, 1, [&](const Eigen::MatrixXd& m) { s.um = m; }},
-      {"umdot", nq, 1, [&](const Eigen::MatrixXd& m) { s.umdot = m; }},
-      {"taum", nq, 1, [&](const Eigen::MatrixXd& m) { s.taum = m; }},
-      {"u0", 6, 1, [&](const Eigen::MatrixXd& m) { s.u0 = m; }},
-      {"u0dot", 6, 1, [&](const Eigen::MatrixXd& m) { s.u0dot = m; }},
-      {"wF0", 6, 1, [&](const Eigen::MatrixXd& m) { s.wF0 = m; }},
-      {"tau0", 6, 1, [&](const Eigen::MatrixXd& m) { s.tau0 = m; }},
-      {"wFm", 6, nl, [&](const Eigen::MatrixXd& m) { s.wFm = m; }},
+      {"R0", 3, 3, fixed_size, [&](const Eigen::MatrixXd& m) { s.R0 = m; }},
+      {"r0", 3, 1, fixed_size, [&](const Eigen::MatrixXd& m) { s.r0 = m; }},
+      {"qm", nq, 1, per_coordinate, [&](const Eigen::MatrixXd& m) { s.qm = m; }},
+      {"um", nq, 1, per_coordinate, [&](const Eigen::MatrixXd& m) { s.um = m; }},
+      {"umdot", nq, 1, per_coordinate, [&](const Eigen::MatrixXd& m) { s.umdot = m; }},
+      {"taum", nq, 1, per_coordinate, [&](const Eigen::MatrixXd& m) { s.taum = m; }},
+      {"u0", 6, 1, fixed_size, [&](const Eigen::MatrixXd& m) { s.u0 = m; }},
+      {"u0dot", 6, 1, fixed_size, [&](const Eigen::MatrixXd& m) { s.u0dot = m; }},
+      {"wF0", 6, 1, fixed_size, [&](const Eigen::MatrixXd& m) { s.wF0 = m; }},
+      {"tau0", 6, 1, fixed_size, [&](const Eigen::MatrixXd& m) { s.tau0 = m; }},
+      {"wFm", 6, nl, per_link, [&](const Eigen::MatrixXd& m) { s.wFm = m; }},
   };
   for (const auto& [key, value] : j.items()) {
     if (key == "Angles") continue;  // SPART's reference files carry the angles R0 came from
@@ -105,24 +113,14 @@ Loaded<Inputs> inputs_from_json(const nlohmann::json& j, const ModelXd& model) {
     }
     Eigen::MatrixXd m;
     if (std::string e = read_matrix(value, field->rows, field->cols, m); !e.empty()) {
-      result.error = "state: '" + key + "' " + e;
-      // the sizes that come from the model, in words
-      const auto count = [](Eigen::Index k, const char* one, const char* many) {
-        return k == 0 ? std::string("no ") + many : std::to_string(k) + " " + (k == 1 ? one : many);
-      };
-      if (key == "qm" || key == "um" || key == "umdot" || key == "taum")
-        result.error += " (the model has " + count(nq, "joint coordinate", "joint coordinates") + ")";
-      else if (key == "wFm")
-        result.error += " (the model has " + count(nl, "link", "links") + ": one wrench column each)";
+      result.error = "state: '" + key + "' " + e + field->size_note;
       return result;
     }
     field->store(m);
   }
-  // The same rule as a model's fixed rotations (spart/model/validate.hpp): finite, R0^T R0 = 1
-  // within sqrt(epsilon), det +1.
-  if (!s.R0.allFinite()) {
-    result.error = "state: 'R0' is not finite";
-  } else if (spart::detail::check_rotation(Eigen::Matrix3d(s.R0)) != ErrorCode::none) {
+  // The same rule as a model's fixed rotations (spart/model/validate.hpp): R0^T R0 = 1 within
+  // sqrt(epsilon), det +1 (read_matrix has refused non-finite numbers).
+  if (spart::detail::check_rotation(s.R0) != ErrorCode::none) {
     char detail[160];
     std::snprintf(detail, sizeof detail, "max |R0^T R0 - 1| = %.3g (at most %.1e), det R0 = %.6g (must be +1)",
                   (s.R0.transpose() * s.R0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),

@@ -77,7 +77,7 @@ void set_transform(const Eigen::MatrixXd& T, Matrix3<double>& R, Vector3<double>
 }
 
 /// Refuses a field of obj that SPART's struct does not have (a misspelled "nq" is an error, as
-/// in a state file, not a field silently ignored).
+/// in a state file, not a field silently ignored). where: the object's path ("" for the file).
 void only_known_fields(const json& obj, std::initializer_list<const char*> known, const std::string& where) {
   if (!obj.is_object()) return;  // the caller's member() says what it expected
   for (const auto& [key, value] : obj.items()) {
@@ -86,7 +86,7 @@ void only_known_fields(const json& obj, std::initializer_list<const char*> known
     if (!found) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw ReadError{where + "." + key + ": unknown field (SPART's struct has " + list + ")"};
+      throw ReadError{(where.empty() ? "" : where + ".") + key + ": unknown field (" + (where.empty() ? "the file has " : "SPART's struct has ") + list + ")"};
     }
   }
 }
@@ -104,11 +104,7 @@ NamedModel read_robot(const json& top) {
   const json& robot = wrapped ? top["robot"] : top;
   const json* meta = (wrapped && top.contains("meta") && top["meta"].is_object()) ? &top["meta"] : nullptr;
   // a file with the robot beside its metadata and reference states (SPART's reference files)
-  if (wrapped) {
-    for (const auto& [key, value] : top.items())
-      if (key != "robot" && key != "meta" && key != "states")
-        throw ReadError{key + ": unknown field (the file holds robot, and optionally meta and states)"};
-  }
+  if (wrapped) only_known_fields(top, {"robot", "meta", "states"}, "");
   only_known_fields(robot, {"name", "n_q", "n_links_joints", "links", "joints", "base_link", "con", "origin"}, "robot");
 
   const auto links = struct_array(member(robot, "links", "robot"), "robot.links");

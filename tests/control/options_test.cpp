@@ -54,9 +54,10 @@ TEST(ControllerOptions, RuntimeSizedComputedTorqueHoldsALoadedArm) {
   }
   EXPECT_TRUE(ok);
   // e'' + 40 e' + 400 e = 0 (a double pole at -20 /s) from 0.05 rad: 0.05 (1 + 20 t) e^(-20 t)
-  // is 4.3e-9 rad at t = 1 s (measured 3.2e-9 with the torques held over each 1 ms step). Gains
-  // left at zero, the silent zero this test guards against, leave the 5e-2.
-  EXPECT_LT((x.joint_positions - hold).cwiseAbs().maxCoeff(), 1e-6);
+  // is 4.3e-9 rad at t = 1 s (measured 3.2e-9 with the torques held over each 1 ms step): 1e-8
+  // leaves a factor 3 over the measured value. Gains left at zero, the silent zero this test
+  // guards against, leave the 5e-2; a stiffness a tenth low (poles -13.7 and -26.3 /s) 1.2e-7.
+  EXPECT_LT((x.joint_positions - hold).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(ControllerOptions, ComputedTorqueRefusesOptionsOfTheWrongSize) {
@@ -105,6 +106,9 @@ TEST(ControllerOptions, GainsMustBeFiniteAndNonNegative) {
   tj.stiffness(3) = 40;
   tj.joint_damping = -1;
   EXPECT_TRUE(names((TransposeJacobian<double, 4>(arm.model, tj).error()), "TransposeJacobianOptions::joint_damping"));
+  tj.joint_damping = 1;
+  tj.orientation = 2.0 * Eigen::Matrix3d::Identity();  // a frame is a rotation
+  EXPECT_TRUE(names((TransposeJacobian<double, 4>(arm.model, tj).error()), "TransposeJacobianOptions::orientation"));
 }
 
 TEST(ControllerOptions, ResolvedMotionRateRefusesRateLimitsOfTheWrongSize) {

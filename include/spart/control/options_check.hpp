@@ -5,8 +5,10 @@
 #pragma once
 
 #include "spart/model/model.hpp"
+#include "spart/model/validate.hpp"
 
 #include <limits>
+#include <type_traits>
 
 namespace spart::detail {
 
@@ -16,11 +18,17 @@ bool is_body_of(const Model<Scalar, N, NB>& model, int body) noexcept {
   return body >= 0 && body < model.num_bodies();
 }
 
-/// Every entry finite and >= 0 (NaN fails).
+/// x finite and >= 0 (NaN fails); a scalar (Eigen objects take the overload below).
+template <class Scalar, class = std::enable_if_t<!std::is_base_of_v<Eigen::EigenBase<Scalar>, Scalar>>>
+bool finite_non_negative(const Scalar& x) noexcept {
+  return is_finite(x) && x >= Scalar(0);
+}
+
+/// Every entry finite and >= 0.
 template <class Derived>
 bool finite_non_negative(const Eigen::MatrixBase<Derived>& v) noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!(is_finite(v(i)) && v(i) >= typename Derived::Scalar(0))) return false;
+    if (!finite_non_negative(v(i))) return false;
   return true;
 }
 

@@ -50,8 +50,7 @@ class ResolvedMotionRate {
     if (!detail::is_body_of(model, options.body)) return "ResolvedMotionRateOptions::body: not a body of the model";
     if (!options.point.allFinite()) return "ResolvedMotionRateOptions::point: must be finite";
     if (!detail::is_selection(options.task_rows)) return "ResolvedMotionRateOptions::task_rows: each entry must be 0 or 1";
-    if (!(detail::is_finite(options.damping) && options.damping >= Scalar(0)))
-      return "ResolvedMotionRateOptions::damping: must be finite and >= 0";
+    if (!detail::finite_non_negative(options.damping)) return "ResolvedMotionRateOptions::damping: must be finite and >= 0";
     if (options.max_rate.size() != model.num_coordinates())
       return "ResolvedMotionRateOptions::max_rate: needs one limit per joint coordinate of the model "
              "(build the options from the model: ResolvedMotionRateOptions(model, max_rate))";

@@ -38,12 +38,12 @@ class TransposeJacobian {
   /// nullptr when the options suit the model, else what is wrong, naming the option.
   static const char* check(const Model<Scalar, N, NB>& model, const Options& options) noexcept {
     if (!detail::is_body_of(model, options.body)) return "TransposeJacobianOptions::body: not a body of the model";
-    if (!options.point.allFinite() || !options.orientation.allFinite())
-      return "TransposeJacobianOptions::point, orientation: must be finite";
+    if (!options.point.allFinite()) return "TransposeJacobianOptions::point: must be finite";
+    if (detail::check_rotation(options.orientation) != ErrorCode::none)  // the rule for a model's rotations
+      return "TransposeJacobianOptions::orientation: not a rotation matrix";
     if (!detail::finite_non_negative(options.stiffness)) return "TransposeJacobianOptions::stiffness: gains must be finite and >= 0";
     if (!detail::finite_non_negative(options.damping)) return "TransposeJacobianOptions::damping: gains must be finite and >= 0";
-    if (!(detail::is_finite(options.joint_damping) && options.joint_damping >= Scalar(0)))
-      return "TransposeJacobianOptions::joint_damping: must be finite and >= 0";
+    if (!detail::finite_non_negative(options.joint_damping)) return "TransposeJacobianOptions::joint_damping: must be finite and >= 0";
     return nullptr;
   }
 

@@ -7,8 +7,6 @@
 
 namespace spart::io {
 
-/// True when `name` can name the generated namespace (a C++ identifier, not a keyword).
-bool is_cpp_identifier(const std::string& name);
 /// Why name cannot name the generated namespace (a keyword, a namespace the header uses, not an
 /// identifier, reserved), or "" when it can.
 std::string why_not_cpp_identifier(const std::string& name);
