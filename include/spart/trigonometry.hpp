@@ -1,5 +1,5 @@
 // spart/trigonometry.hpp - sine and cosine of one angle together, for the joint angles of
-// forward kinematics, without a call into libm (glibc's sincos was a quarter of the time of
+// forward kinematics, without a call into libm (glibc's sincos takes a quarter of the time of
 // forward kinematics on the 7-joint chain: docs/performance.md).
 #pragma once
 

@@ -560,8 +560,8 @@ TEST(UrdfErrors, HugeNumbers) {
   std::string far = two_links();
   far.replace(far.find("0 0 0.5"), 7, "0 0 1e200");
   EXPECT_ERROR_HAS(robot(far), "joint 'j' (of body 1): joint frame transform: parameter out of range");
-  // Found by the fuzzer: an off-diagonal 1e308 (now refused here) made the eigenvalues NaN,
-  // which the relaxed check let through (Validate.RelaxedInertiaRefusesNanMoments).
+  // An off-diagonal 1e308 is refused here as out of range; the NaN principal moments it would
+  // give are validate()'s own refusal (Validate.RelaxedInertiaRefusesNanMoments).
   EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.09" iyz="1e308" izz="0.02"/>)") +
                          joint("j", "revolute", "base", "a")),
                    "link 'a' (body 1): inertia: parameter out of range");

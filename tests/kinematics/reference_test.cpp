@@ -11,7 +11,8 @@ namespace spart::test {
 namespace {
 
 // SPART is self-consistent to ~1e-13 in these files; round-off of a different but
-// equivalent evaluation order stays well below 1e-12. The issue asks for 1e-10.
+// equivalent evaluation order stays well below 1e-12. The bound is the 1e-10 relative that
+// docs/kinematics.md states.
 constexpr double kRel = 1e-10;
 
 const char* const kMatrixOutputs[] = {"rJ", "rL", "e", "g", "t0", "tL", "t0dot", "tLdot", "I0", "P0", "pm",

@@ -44,7 +44,7 @@ void check(T x, T s, T c, const Exact& exact, Worst& w) {
 }
 
 // Worst errors this test measures: 1.11 ulp with FMA contraction (-march=native), 1.26 without
-// (-ffp-contract=off); a wider search against quad precision in review found 1.18 and 1.40
+// (-ffp-contract=off); a wider search against quad precision finds 1.18 and 1.40
 // (the cos kernel at |r| near pi/4). With the reduction's tail term dropped the worst is 2.1
 // (double) and 2.3 (float), and the float reduction stretched to 6000 gives 2.2: 1.5 fails all
 // three, and any wrong coefficient or quadrant is off by far more.

@@ -75,13 +75,13 @@ TEST(Validate, RelaxedInertiaAcceptsRealFilesButNotNegativeMoments) {
   EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
 }
 
-/// Found by fuzzing the URDF loader: entries near the largest double overflowed the
-/// symmetrization to infinity and the moments to NaN, which passed the relaxed check.
+/// Entries near the largest double: a naive symmetrization (I + I^T) / 2 overflows to infinity
+/// and the moments to NaN; the relaxed check must refuse them as it refuses any NaN moment.
 TEST(Validate, RelaxedInertiaRefusesNanMoments) {
   M m = arm();
   m.edit_body(2).inertia << 0.1, 0, 0, 0, 0.09, 1e308, 0, 1e308, 0.02;
   const Eigen::Matrix3d& I = m.body(2).inertia;
-  EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // how the check once met NaN moments
+  EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // the naive symmetrization overflows
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
   EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
 }

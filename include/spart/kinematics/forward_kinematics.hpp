@@ -26,8 +26,8 @@ SPART_ALWAYS_INLINE void multiply_by_joint_frame(const Matrix3<Scalar>& A, const
 }
 
 /// A body's shape as forward_kinematics uses it: the recorded one, or else the joint axis and the
-/// CoM frame looked at now, as before shapes were recorded (the joint frame is then not
-/// examined: per call, recognizing it would cost about what it saves).
+/// CoM frame examined on this call (the joint frame is then not examined: per call,
+/// recognizing it would cost about what it saves).
 template <class Scalar, int N, int NB>
 SPART_ALWAYS_INLINE BodyShape shape_for_call(const Model<Scalar, N, NB>& model, int i) noexcept {
   const Body<Scalar>& b = model.body(i);

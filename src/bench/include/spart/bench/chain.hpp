@@ -7,7 +7,8 @@
 
 namespace spart::bench {
 
-/// Geometry and masses of the chains (the 7-joint chain: base 100 kg, links 10 kg).
+/// Geometry and masses of the chains (base 100 kg, links 10 kg; the performance targets are
+/// set on the 7-joint chain, docs/performance.md).
 struct ChainSpec {
   double base_mass = 100.0;    ///< kg, a 1 m cube: inertia m/6 about each axis
   double base_half_size = 0.5; ///< m, from the base CoM to joint 1 (along x)
