@@ -8,7 +8,7 @@
 
 int main() {
   const auto arm = spart::nps_arm();
-  if (!spart::validate(arm.model).ok()) return 1;
+  if (!spart::validate(arm.model).ok() || !spart::validate(arm.model, spart::ValidationOptions{true}).ok()) return 1;
   spart::KinematicsData<double, 4> d(arm.model);
   const double q1 = 0.3, q2 = -0.4, q3 = 0.2, q4 = 0.1;
   spart::forward_kinematics(arm.model, d, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), Eigen::Vector4d(q1, q2, q3, q4));

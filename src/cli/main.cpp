@@ -315,8 +315,8 @@ int main(int argc, char** argv) {
   spart::io::UrdfOptions urdf;
   const std::string model_help = "URDF file (.urdf) or SPART robot struct (.json)";
   // Mass properties (docs/urdf.md): the default loads what real robot files contain, with a
-  // warning per link; --strict-inertia refuses it. --spart-inertia, once needed for SPART's
-  // models, is the default now: accepted so that no command line breaks.
+  // warning per link, as validate() accepts it by default; --strict-inertia refuses it.
+  // --spart-inertia names the default and is accepted so that older command lines keep working.
   auto mass_property_flags = [](CLI::App* cmd, bool& strict) {
     cmd->add_flag("--strict-inertia", strict,
                   "refuse point masses, inertias that are only positive semi-definite or violate the triangle "

@@ -121,7 +121,7 @@ Loaded<std::string> generate_model_header(const NamedModel& named, const std::st
   else if (nq < 1) result.error = "the model has no moving joint: spart's fixed-size algorithms need at least one (use the runtime-sized model)";
   else if (named.body_names.size() != static_cast<std::size_t>(nb + 1) || named.joint_names.size() != static_cast<std::size_t>(nb + 1))
     result.error = "the names do not match the model's bodies";
-  else if (const Error e = validate(m, ValidationOptions{false})) result.error = format_error(e, named);
+  else if (const Error e = validate(m)) result.error = format_error(e, named);  // the loaders' mass-property policy
   if (!result.ok()) return result;
   std::vector<std::string> coordinates(static_cast<std::size_t>(nq));
   for (int i = 1; i <= nb; ++i)

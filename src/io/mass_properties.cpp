@@ -82,9 +82,9 @@ MassPropertyReport check_model(const NamedModel& named, bool strict_mass_propert
     out.error = format_error({ErrorCode::joint_moves_no_inertia, i, Field::joint}, named);
     return out;
   }
-  if (!strict_mass_properties)
+  if (!strict_mass_properties)  // a warning for each body the strict check would refuse
     for (int i = 0; i < model.num_bodies(); ++i)
-      if (const Error e = validate_mass_properties(model.body(i), i)) {
+      if (const Error e = validate_mass_properties(model.body(i), i, ValidationOptions{true})) {
         out.warnings.push_back(format_error(e, named) +
                                (e.code == ErrorCode::inertia_without_mass ? ": kept, as SPART keeps it"
                                                                           : ": loaded as given") +

@@ -10,7 +10,7 @@ namespace {
 
 TEST(BenchChain, StatedMassesAndGeometry) {
   const auto chain = spart::bench::chain_model<double, 7>();
-  ASSERT_TRUE(validate(chain).ok());
+  ASSERT_TRUE(validate(chain, ValidationOptions{true}).ok());  // physical mass properties
   EXPECT_DOUBLE_EQ(chain.total_mass(), 100.0 + 7 * 10.0);
   EXPECT_NEAR(chain.base().inertia(0, 0), 100.0 / 6.0, 1e-12);  // a 1 m cube
   // Stretched out (q = 0): the tip of link 7 is 0.5 + 7 * 0.4 m from the base CoM along x; the

@@ -7,6 +7,7 @@
 #include "spart/io/evaluate.hpp"
 #include "spart/io/load.hpp"
 #include "spart/io/urdf.hpp"
+#include "spart/model/validate.hpp"
 
 #include <console_bridge/console.h>
 #include <gtest/gtest.h>
@@ -486,6 +487,30 @@ TEST(Urdf, MassPropertiesOfRealRobotFiles) {
   EXPECT_ERROR_HAS(robot(link("base") + link("a", "1", R"(<inertia ixx="-1e-6" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>)") +
                          joint("j", "revolute", "base", "a")),
                    "negative principal moment");
+}
+
+/// One mass-property policy: what a loader accepts by default passes validate() with its defaults,
+/// and the strict option refuses the same link, in the core as in the loader.
+TEST(Urdf, APointMassLoadsAndPassesValidateByDefault) {
+  EXPECT_EQ(ValidationOptions{}.physical_inertia, io::UrdfOptions{}.strict_mass_properties);
+  EXPECT_EQ(ValidationOptions{}.physical_inertia, io::RobotJsonOptions{}.strict_mass_properties);
+  const std::string point = R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>)";
+  const std::string xml = robot(link("base") + link("arm") + link("sensor", "0.2", point, R"(<origin xyz="0.1 0 0"/>)") +
+                                joint("j", "revolute", "base", "arm") + joint("k", "revolute", "arm", "sensor"));
+  const auto loaded = parse(xml);
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const ModelXd& model = loaded.value.model;
+  ASSERT_EQ(model.num_bodies(), 3);
+  EXPECT_EQ(model.body(2).mass, 0.2);
+  EXPECT_TRUE(model.body(2).inertia.isZero(0));
+  const Error by_default = validate(model);
+  EXPECT_TRUE(by_default.ok()) << io::format_error(by_default, loaded.value);
+  const Error strict = validate(model, ValidationOptions{true});
+  EXPECT_EQ(strict.code, ErrorCode::inertia_point_mass) << describe(strict.code);
+  EXPECT_EQ(io::format_error(strict, loaded.value), "link 'sensor' (body 2): inertia: a point mass (mass without rotational inertia)");
+  io::UrdfOptions strict_options;
+  strict_options.strict_mass_properties = true;
+  EXPECT_NE(parse(xml, strict_options).error.find("link 'sensor' (body 2): inertia: a point mass"), std::string::npos);
 }
 
 /// A moving joint whose carried mass all lies on its axis moves no inertia: its column of H is

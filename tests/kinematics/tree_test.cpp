@@ -26,7 +26,7 @@ TEST(BranchFromNonBaseLink, TwistsFollowTheRealParent) {
   std::mt19937 rng(42);
   // Bodies 5-7 form an arm mounted on link 2; body 8 hangs on link 3.
   const ModelXd model = random_tree({0, 1, 2, 3, 2, 5, 6, 3}, rng, JointMix::revolute);
-  ASSERT_TRUE(validate(model).ok());
+  ASSERT_TRUE(validate(model, ValidationOptions{true}).ok());  // strict mass properties
   const State s = random_state(rng, model.num_coordinates());
   KinematicsData<double, Dynamic, Dynamic> d(model);
   forward_kinematics(model, d, s.R0, s.r0, s.qm);

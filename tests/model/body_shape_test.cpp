@@ -109,7 +109,7 @@ TEST(BodyShape, EditingForgetsAndSettingRecords) {
 TEST(BodyShape, ValidateReportsABodyWrittenBehindItsRecord) {
   std::mt19937 rng(9);
   ModelXd m = random_tree({0, 1, 2, 3}, rng, JointMix::revolute, {}, Frames::shaped);
-  ASSERT_TRUE(validate(m).ok());
+  ASSERT_TRUE(validate(m, ValidationOptions{true}).ok());  // strict mass properties
   Body<double>& kept = m.edit_body(1);
   m.record_shapes();
   ASSERT_TRUE(m.shape(1).com_frame_parallel);
@@ -175,7 +175,7 @@ TEST(BodyShape, KinematicsWithAndWithoutRecordedShapesMatchTransforms) {
   std::mt19937 rng(7);
   for (const auto& t : topologies()) {
     ModelXd model = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
-    ASSERT_TRUE(validate(model).ok()) << t.name;  // physical masses and inertias, unit axes, rotations
+    ASSERT_TRUE(validate(model, ValidationOptions{true}).ok()) << t.name;  // physical masses and inertias, unit axes, rotations
     const State s = random_state(rng, model.num_coordinates());
     expect_kinematics_match_transforms(model, s, std::string(t.name) + " recorded");
     for (int i = 0; i < model.num_bodies(); ++i) model.edit_body(i);  // forget every shape

@@ -86,9 +86,22 @@ TEST(DhBuilder, ReportsBadTables) {
   EXPECT_EQ(three.value.model.num_coordinates(), 3);
 }
 
+/// The builder checks as validate() does by default, as the loaders do: a point-mass link (a
+/// sensor, a payload) builds; the strict mass-property check refuses it, naming the body.
+TEST(DhBuilder, PointMassBuildsAsTheLoadersAccept) {
+  DhTable<double, 4> t = general_table();
+  t.rows[3].inertia.setZero();
+  const auto built = model_from_dh(t);
+  ASSERT_TRUE(built.ok()) << describe(built.error.code);
+  EXPECT_EQ(built.value.model.body(4).mass, 5.0);
+  const Error strict = validate(built.value.model, ValidationOptions{true});
+  EXPECT_EQ(strict.code, ErrorCode::inertia_point_mass) << describe(strict.code);
+  EXPECT_EQ(strict.body, 4);
+}
+
 TEST(NpsArm, ParametersOfThePaper) {
   const auto arm = nps_arm();
-  EXPECT_TRUE(validate(arm.model).ok());
+  EXPECT_TRUE(validate(arm.model, ValidationOptions{true}).ok());  // physical mass properties
   EXPECT_DOUBLE_EQ(arm.model.base().mass, 100.0);
   EXPECT_DOUBLE_EQ(arm.model.total_mass(), 140.0);
   const double deg = 3.14159265358979323846 / 180;

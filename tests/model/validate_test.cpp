@@ -1,4 +1,5 @@
-// validate(): each kind of bad model is refused with the right code, body and field.
+// validate(): each kind of bad model is refused with the right code, body and field, by the
+// default check (the loaders') and by the strict mass-property check.
 #include "spart/spart.hpp"
 
 #include <gtest/gtest.h>
@@ -14,16 +15,54 @@ using M = Model<double, 4, 4>;
 
 M arm() { return nps_arm().model; }
 
-void expect_error(const std::function<void(M&)>& mutate, ErrorCode code, int body, Field field) {
+constexpr ValidationOptions kStrict{true};  // physical_inertia: the strict mass-property check
+
+/// What is refused, and where: `strict_only` marks what real robot files contain, which the
+/// strict check refuses and the default accepts; everything else both refuse alike.
+enum class Refused { always, strict_only };
+
+void expect_error(const std::function<void(M&)>& mutate, ErrorCode code, int body, Field field,
+                  Refused refused = Refused::always) {
   M m = arm();
   mutate(m);
-  const Error e = validate(m);
+  const Error e = validate(m, kStrict);
   EXPECT_EQ(e.code, code) << describe(e.code);
   EXPECT_EQ(e.body, body);
   EXPECT_EQ(e.field, field) << describe(e.field);
+  const Error d = validate(m);
+  if (refused == Refused::strict_only) {
+    EXPECT_TRUE(d.ok()) << "the default check refuses: " << describe(d.code);
+  } else {
+    EXPECT_EQ(d.code, code) << "default check: " << describe(d.code);
+    EXPECT_EQ(d.body, body);
+    EXPECT_EQ(d.field, field) << describe(d.field);
+  }
 }
 
-TEST(Validate, ReadyModelIsValid) { EXPECT_TRUE(validate(arm()).ok()); }
+TEST(Validate, ReadyModelIsValid) {
+  EXPECT_TRUE(validate(arm()).ok());
+  EXPECT_TRUE(validate(arm(), kStrict).ok());
+}
+
+TEST(Validate, DefaultIsTheLoadersLenientCheck) {
+  EXPECT_FALSE(ValidationOptions{}.physical_inertia);
+  // A point mass (a sensor, a flange): valid by default; the strict check names the body.
+  M m = arm();
+  m.edit_body(3).inertia.setZero();
+  EXPECT_TRUE(validate(m).ok()) << describe(validate(m).code);
+  EXPECT_TRUE(validate(m, ValidationOptions{}).ok());
+  EXPECT_TRUE(validate_mass_properties(m.body(3), 3).ok());
+  const Error strict = validate(m, kStrict);
+  EXPECT_EQ(strict.code, ErrorCode::inertia_point_mass) << describe(strict.code);
+  EXPECT_EQ(strict.body, 3);
+  EXPECT_EQ(strict.field, Field::inertia);
+  EXPECT_EQ(validate_mass_properties(m.body(3), 3, kStrict).code, ErrorCode::inertia_point_mass);
+  // A massless frame link with inertia (SPART's kuka_iiwa base): kept and valid by default.
+  m = arm();
+  m.edit_body(0).mass = 0;
+  EXPECT_TRUE(validate(m).ok()) << describe(validate(m).code);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_without_mass);
+}
 
 TEST(Validate, ParentMustBeSmaller) {
   expect_error([](M& m) { m.edit_body(2).parent = 2; }, ErrorCode::bad_parent, 2, Field::parent);
@@ -39,11 +78,13 @@ TEST(Validate, MassAndInertia) {
   expect_error([](M& m) { m.edit_body(3).inertia = Eigen::Vector3d(1, 1, -1).asDiagonal(); },
                ErrorCode::inertia_indefinite, 3, Field::inertia);
   expect_error([](M& m) { m.edit_body(3).inertia = Eigen::Vector3d(0, 1, 1).asDiagonal(); },
-               ErrorCode::inertia_not_positive_definite, 3, Field::inertia);
-  expect_error([](M& m) { m.edit_body(3).inertia.setZero(); }, ErrorCode::inertia_point_mass, 3, Field::inertia);
+               ErrorCode::inertia_not_positive_definite, 3, Field::inertia, Refused::strict_only);
+  expect_error([](M& m) { m.edit_body(3).inertia.setZero(); }, ErrorCode::inertia_point_mass, 3, Field::inertia,
+               Refused::strict_only);
   expect_error([](M& m) { m.edit_body(1).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal(); },
-               ErrorCode::inertia_triangle_inequality, 1, Field::inertia);
-  expect_error([](M& m) { m.edit_body(0).mass = 0; }, ErrorCode::inertia_without_mass, 0, Field::inertia);
+               ErrorCode::inertia_triangle_inequality, 1, Field::inertia, Refused::strict_only);
+  expect_error([](M& m) { m.edit_body(0).mass = 0; }, ErrorCode::inertia_without_mass, 0, Field::inertia,
+               Refused::strict_only);
   expect_error([&](M& m) { m.edit_body(0).inertia(2, 2) = std::numeric_limits<double>::infinity(); }, ErrorCode::non_finite, 0,
                Field::inertia);
 }
@@ -51,19 +92,19 @@ TEST(Validate, MassAndInertia) {
 TEST(Validate, ThinPlateOnTheTriangleBoundIsAccepted) {
   M m = arm();
   m.edit_body(2).inertia = Eigen::Vector3d(0.3, 0.7, 1.0).asDiagonal();  // I_zz = I_xx + I_yy exactly
-  EXPECT_TRUE(validate(m).ok());
+  EXPECT_TRUE(validate(m, kStrict).ok());
 }
 
 TEST(Validate, RelaxedInertiaAcceptsRealFilesButNotNegativeMoments) {
   M m = arm();
   m.edit_body(2).inertia = Eigen::Vector3d(0, 0, 0.12).asDiagonal();  // SPART's planar ManiSat keeps I_zz only
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_not_positive_definite);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_not_positive_definite);
   EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
   m.edit_body(2).inertia.setZero();  // a point mass (a sensor, a flange)
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_point_mass);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_point_mass);
   EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
   m.edit_body(2).inertia = Eigen::Vector3d(1, 1, 3).asDiagonal();
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_triangle_inequality);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_triangle_inequality);
   EXPECT_TRUE(validate(m, ValidationOptions{false}).ok());
   // Round-off below the tolerance (sqrt(epsilon) of the trace) is not a negative moment.
   m.edit_body(2).inertia = Eigen::Vector3d(-1e-9, 0.5, 0.5).asDiagonal();
@@ -72,7 +113,7 @@ TEST(Validate, RelaxedInertiaAcceptsRealFilesButNotNegativeMoments) {
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
   m.edit_body(2).inertia(0, 0) = -0.01;
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_indefinite);
 }
 
 /// Entries near the largest double: a naive symmetrization (I + I^T) / 2 overflows to infinity
@@ -83,7 +124,7 @@ TEST(Validate, RelaxedInertiaRefusesNanMoments) {
   const Eigen::Matrix3d& I = m.body(2).inertia;
   EXPECT_FALSE((0.5 * (I + I.transpose())).allFinite());  // the naive symmetrization overflows
   EXPECT_EQ(validate(m, ValidationOptions{false}).code, ErrorCode::inertia_indefinite);
-  EXPECT_EQ(validate(m).code, ErrorCode::inertia_indefinite);
+  EXPECT_EQ(validate(m, kStrict).code, ErrorCode::inertia_indefinite);
 }
 
 TEST(Validate, Axes) {
@@ -125,6 +166,7 @@ TEST(Validate, MasslessFrameOnAFixedJointIsNormal) {
   m.edit_body(5).coordinate = -1;
   m.edit_body(5).p_joint << 0.25, 0, 0;
   EXPECT_TRUE(validate(m).ok());
+  EXPECT_TRUE(validate(m, kStrict).ok());
 }
 
 TEST(Validate, Limits) {

@@ -71,7 +71,8 @@ int run_kinematics(const Model& model, const Vq& qm, const Vq& um, const Vq& umd
   sink = sink + spart::base_twist_matrix(data).sum();
   spart::natural_orthogonal_complement(model, data, Nm);
   spart::natural_orthogonal_complement_derivative(model, data, Nd);
-  if constexpr (NB != spart::Dynamic) sink = sink + static_cast<Scalar>(spart::validate(model).ok());
+  if constexpr (NB != spart::Dynamic)  // the default and the strict mass-property check
+    sink = sink + static_cast<Scalar>(spart::validate(model).ok() + spart::validate(model, spart::ValidationOptions{true}).ok());
   const spart::Quaternion4<Scalar> q = spart::quaternion_from_dcm(R0);
   sink = sink + spart::dcm_from_quaternion(q).sum() + spart::angles321_from_dcm(R0).sum();
   (void)sink;

@@ -63,7 +63,9 @@ struct DhModel {
 /// Build the model (SPART's DH_Serial2robot). Joint i has parent i-1 and axis k (z);
 /// link i's CoM frame has the axes of J_{i+1} (of the end-effector frame for the last link).
 /// N (moving joints) defaults to the number of rows; fixed rows carry no coordinate.
-/// For NB = Dynamic, pass a table whose rows are sized.
+/// For NB = Dynamic, pass a table whose rows are sized. The error is validate()'s with its
+/// default options (point masses accepted, as the loaders accept them); pass the model to
+/// validate(model, ValidationOptions{true}) for the strict mass-property check.
 template <int N = 0, class Scalar, int NB>
 Result<DhModel<Scalar, (N == 0 ? NB : N), NB>> model_from_dh(const DhTable<Scalar, NB>& table) {
   constexpr int NQ = (N == 0 ? NB : N);

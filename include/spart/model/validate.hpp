@@ -13,12 +13,14 @@ namespace spart {
 
 /// What validate() demands beyond what the algorithms need.
 struct ValidationOptions {
-  /// Physically consistent mass properties: a massive body's inertia positive definite and
-  /// satisfying the triangle inequality, a massless body without inertia. When false (what
-  /// real robot files and SPART's models contain: point masses, planar bodies that keep only
-  /// I_zz, inertia on a massless link), an inertia need only be positive semi-definite.
+  /// The strict mass-property check: a massive body's inertia positive definite and satisfying
+  /// the triangle inequality, a massless body without inertia. By default (false) a model is
+  /// accepted with what real robot files and SPART's models contain: point masses, planar
+  /// bodies that keep only I_zz, inertia on a massless link; an inertia need then only be
+  /// positive semi-definite. This is the URDF and JSON loaders' default too (their
+  /// strict_mass_properties, the command line's --strict-inertia, sets the same check).
   /// Either way every moving joint must move mass.
-  bool physical_inertia = true;
+  bool physical_inertia = false;
 };
 
 namespace detail {
@@ -43,8 +45,9 @@ ErrorCode check_rotation(const Matrix3<Scalar>& R) noexcept {
 
 /// Mass and inertia of one body (index for the report). Always: a finite, non-negative mass
 /// and a finite, symmetric inertia without a negative principal moment beyond round-off
-/// (sqrt(epsilon) of the trace). With physical_inertia also: no inertia on a massless body, no
-/// point mass, a positive-definite inertia that satisfies the triangle inequality.
+/// (sqrt(epsilon) of the trace). With physical_inertia (not the default) also: no inertia on a
+/// massless body, no point mass, a positive-definite inertia that satisfies the triangle
+/// inequality.
 template <class Scalar>
 Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptions options = {}) noexcept {
   using detail::input_tolerance;
@@ -78,8 +81,9 @@ Error validate_mass_properties(const Body<Scalar>& b, int index, ValidationOptio
 }
 
 /// Check a model: regular numbering, coordinates, finite numbers, rotations, axes,
-/// masses and inertias, limits, that every moving joint moves some mass, and that every
-/// recorded body shape still holds (stale_shape: a body written behind its record).
+/// masses and inertias (by default as the loaders check them: ValidationOptions), limits, that
+/// every moving joint moves some mass, and that every recorded body shape still holds
+/// (stale_shape: a body written behind its record).
 /// Returns the first problem found (body index and field). Allocation-free for fixed
 /// sizes; O(number of bodies).
 template <class Scalar, int N, int NB>

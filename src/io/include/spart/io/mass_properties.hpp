@@ -17,9 +17,9 @@ struct MassPropertyReport {
   std::vector<std::string> warnings;
 };
 
-/// check_magnitudes, validate() with the mass-property policy (strict: ValidationOptions's
-/// physical_inertia), and that every moving joint moves some inertia (a joint whose carried
-/// mass all lies on its axis makes H singular).
+/// check_magnitudes, validate() with the mass-property policy (strict_mass_properties sets
+/// ValidationOptions::physical_inertia; both are false by default), and that every moving joint
+/// moves some inertia (a joint whose carried mass all lies on its axis makes H singular).
 MassPropertyReport check_model(const NamedModel& named, bool strict_mass_properties);
 
 }  // namespace spart::io
