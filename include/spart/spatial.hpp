@@ -183,6 +183,26 @@ SPART_ALWAYS_INLINE Vector6<typename Derived::Scalar> shift_wrench(const Eigen::
   return out;
 }
 
+/// a x b for motion vectors (twists) [angular; linear] about one point: the rate of change of b,
+/// fixed in a frame that moves with the twist a (Featherstone's crm(a) b).
+template <class DA, class DB>
+SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_motion(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DB>& b) noexcept {
+  Vector6<typename DA::Scalar> out;
+  detail::assign_cross(out.template head<3>(), a.template head<3>(), b.template head<3>());
+  out.template tail<3>() = a.template head<3>().cross(b.template tail<3>()) + a.template tail<3>().cross(b.template head<3>());
+  return out;
+}
+
+/// a x* f for a motion vector a and a wrench f [torque; force] about the same point: the rate of
+/// change of f, fixed in a frame that moves with a (Featherstone's crf(a) f = -crm(a)^T f).
+template <class DA, class DF>
+SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_force(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DF>& f) noexcept {
+  Vector6<typename DA::Scalar> out;
+  out.template head<3>() = a.template head<3>().cross(f.template head<3>()) + a.template tail<3>().cross(f.template tail<3>());
+  detail::assign_cross(out.template tail<3>(), a.template head<3>(), f.template tail<3>());
+  return out;
+}
+
 }  // namespace spart
 
 namespace spart {

@@ -38,7 +38,9 @@ struct Workbench {
   VectorM qm, um, umdot, taum, taum_out, umdot_out;
   Vector6<Scalar> u0, u0dot, tau0, tau0_out, u0dot_out, wF0;
   Wrenches wFm;
-  MatrixU H, C, Hinv, d_dq, d_du, d_dx;
+  MatrixU H, C, Hinv;
+  MatrixU dtau_dq, dtau_du, dtau_dudot;     // inverse dynamics' derivatives
+  MatrixU dudot_dq, dudot_du, dudot_dtau;  // forward dynamics' derivatives
   Matrix6<Scalar> J0;
   Matrix6N<Scalar, N> Jm;
   int tip_body;
@@ -70,9 +72,7 @@ struct Workbench {
     H.setZero(6 + nq, 6 + nq);
     C.setZero(6 + nq, 6 + nq);
     Hinv.setZero(6 + nq, 6 + nq);
-    d_dq.setZero(6 + nq, 6 + nq);
-    d_du.setZero(6 + nq, 6 + nq);
-    d_dx.setZero(6 + nq, 6 + nq);
+    for (MatrixU* d : {&dtau_dq, &dtau_du, &dtau_dudot, &dudot_dq, &dudot_du, &dudot_dtau}) d->setZero(6 + nq, 6 + nq);
     Jm.setZero(6, nq);
     x = FloatingBaseState<Scalar, N>(nq);
     x.base_attitude = Eigen::Quaternion<Scalar>(R0);
@@ -134,11 +134,11 @@ struct Workbench {
   }
   void id_derivatives() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
-    inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, d_dq, d_du, d_dx);
+    inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, dtau_dq, dtau_du, dtau_dudot);
   }
   bool fd_derivatives() noexcept {
     update_kinematics(model, kin, R0, r0, qm, u0, um);
-    return forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, d_dq, d_du, d_dx);
+    return forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, dudot_dq, dudot_du, dudot_dtau);
   }
   bool linearize_rk4() noexcept {  // one plant step of 1 ms, the forces held
     return linearize_step(model, step_work, x, Scalar(1e-3), forces, StepIntegrator::rk4, x_next, A, B);
@@ -190,8 +190,8 @@ void add_cases(std::vector<Case>& cases, const CaseInfo& info, const Model<Scala
   add("fd", timed(w, [](W& b) { benchmark::DoNotOptimize(b.recursive_forward_dynamics()); }, &W::umdot_out));
   add("inverse_inertia", timed(w, [](W& b) { benchmark::DoNotOptimize(b.inverse_inertia()); }, &W::Hinv));
   add("fd_hsolve", timed(w, [](W& b) { benchmark::DoNotOptimize(b.dense_forward_dynamics()); }, &W::umdot_out));
-  add("id_derivatives", timed(w, [](W& b) { b.id_derivatives(); }, &W::d_dq, &W::d_du));
-  add("fd_derivatives", timed(w, [](W& b) { benchmark::DoNotOptimize(b.fd_derivatives()); }, &W::d_dq, &W::d_du));
+  add("id_derivatives", timed(w, [](W& b) { b.id_derivatives(); }, &W::dtau_dq, &W::dtau_du));
+  add("fd_derivatives", timed(w, [](W& b) { benchmark::DoNotOptimize(b.fd_derivatives()); }, &W::dudot_dq, &W::dudot_du));
   add("linearize_rk4", timed(w, [](W& b) { benchmark::DoNotOptimize(b.linearize_rk4()); }, &W::A, &W::B));
 }
 

@@ -36,14 +36,18 @@ Data kinematics_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, const E
 
 /// [tau0; taum] of inverse dynamics at the configuration moved by delta and the given u, udot.
 Eigen::VectorXd tau_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, const Eigen::VectorXd& u,
-                       const Eigen::VectorXd& udot) {
+                       const Eigen::VectorXd& udot, ForceFrames frames = {}) {
   const ModelXd& model = dc.model;
   const int nq = model.num_coordinates();
   Data kin = kinematics_at(dc, delta, u);
   DynData dyn(model);
   Vector6<double> tau0;
   Eigen::VectorXd taum;
-  inverse_dynamics(model, kin, dyn, Vector6<double>(udot.head<6>()), udot.tail(nq), dc.state.wF0, dc.state.wFm, tau0, taum);
+  if (frames.all_inertial())
+    inverse_dynamics(model, kin, dyn, Vector6<double>(udot.head<6>()), udot.tail(nq), dc.state.wF0, dc.state.wFm, tau0, taum);
+  else
+    inverse_dynamics(model, kin, dyn, frames, Vector6<double>(udot.head<6>()), udot.tail(nq), dc.state.wF0, dc.state.wFm, tau0,
+                     taum);
   Eigen::VectorXd tau(6 + nq);
   tau << tau0, taum;
   return tau;
@@ -53,26 +57,28 @@ struct IdDerivatives {
   Eigen::MatrixXd dq, du, dudot;
   Eigen::VectorXd tau;
 };
-IdDerivatives id_derivatives(const DynamicsCase& dc) {
+IdDerivatives id_derivatives(const DynamicsCase& dc, ForceFrames frames = {}) {
   const ModelXd& model = dc.model;
   Data kin = Motion{model, dc.state}.now();
   DynData dyn(model);
   DerivData work(model);
   IdDerivatives out;
-  inverse_dynamics_derivatives(model, kin, dyn, work, dc.state.u0dot, dc.state.umdot, dc.state.wF0, dc.state.wFm, out.dq,
-                               out.du, out.dudot);
+  if (frames.all_inertial())
+    inverse_dynamics_derivatives(model, kin, dyn, work, dc.state.u0dot, dc.state.umdot, dc.state.wF0, dc.state.wFm, out.dq,
+                                 out.du, out.dudot);
+  else
+    inverse_dynamics_derivatives(model, kin, dyn, work, frames, dc.state.u0dot, dc.state.umdot, dc.state.wF0, dc.state.wFm,
+                                 out.dq, out.du, out.dudot);
   out.tau = work.tau;
   return out;
 }
-
-double max_abs(const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); }
 
 // Central differences with step h: truncation h^2/6 |third derivative| and rounding
 // eps |tau| / h, with |q|, |u| of order 1 and |tau| up to ~5e2; h = 1e-5 makes both ~1e-11
 // relative to the largest entry. Measured worst: 1.1e-10. 1e-8 leaves a factor 90 and fails on
 // any wrong term, which is off by O(1) of its entry (a dropped load term, a halved Coriolis
 // factor: 20 to 40 failures).
-constexpr double kStep = 1e-5;
+constexpr double kDifferenceStep = 1e-5;
 constexpr double kFiniteDifferenceRel = 1e-8;
 
 TEST(InverseDynamicsDerivatives, AgainstFiniteDifferences) {
@@ -84,9 +90,9 @@ TEST(InverseDynamicsDerivatives, AgainstFiniteDifferences) {
     Eigen::MatrixXd dq(nu, nu), du(nu, nu);
     for (Eigen::Index k = 0; k < nu; ++k) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(nu);
-      e(k) = kStep;
-      dq.col(k) = (tau_at(dc, e, u, udot) - tau_at(dc, -e, u, udot)) / (2 * kStep);
-      du.col(k) = (tau_at(dc, 0 * e, u + e, udot) - tau_at(dc, 0 * e, u - e, udot)) / (2 * kStep);
+      e(k) = kDifferenceStep;
+      dq.col(k) = (tau_at(dc, e, u, udot) - tau_at(dc, -e, u, udot)) / (2 * kDifferenceStep);
+      du.col(k) = (tau_at(dc, 0 * e, u + e, udot) - tau_at(dc, 0 * e, u - e, udot)) / (2 * kDifferenceStep);
     }
     const double scale_q = std::max(1.0, max_abs(dq)), scale_u = std::max(1.0, max_abs(du));
     EXPECT_LT(max_abs(d.dq - dq) / scale_q, kFiniteDifferenceRel) << dc.label << "\n" << d.dq << "\n\n" << dq;
@@ -105,14 +111,18 @@ TEST(InverseDynamicsDerivatives, ByAccelerationIsH) {
 
 /// udot = forward_dynamics at the configuration moved by delta and the given u and tau.
 Eigen::VectorXd udot_at(const DynamicsCase& dc, const Eigen::VectorXd& delta, const Eigen::VectorXd& u,
-                        const Eigen::VectorXd& tau) {
+                        const Eigen::VectorXd& tau, ForceFrames frames = {}) {
   const ModelXd& model = dc.model;
   const int nq = model.num_coordinates();
   Data kin = kinematics_at(dc, delta, u);
   DynData dyn(model);
   Vector6<double> u0dot;
   Eigen::VectorXd umdot;
-  EXPECT_TRUE(forward_dynamics(model, kin, dyn, Vector6<double>(tau.head<6>()), tau.tail(nq), dc.state.wF0, dc.state.wFm, u0dot, umdot));
+  if (frames.all_inertial())
+    EXPECT_TRUE(forward_dynamics(model, kin, dyn, Vector6<double>(tau.head<6>()), tau.tail(nq), dc.state.wF0, dc.state.wFm, u0dot, umdot));
+  else
+    EXPECT_TRUE(forward_dynamics(model, kin, dyn, frames, Vector6<double>(tau.head<6>()), tau.tail(nq), dc.state.wF0,
+                                 dc.state.wFm, u0dot, umdot));
   Eigen::VectorXd udot(6 + nq);
   udot << u0dot, umdot;
   return udot;
@@ -122,15 +132,20 @@ struct FdDerivatives {
   Eigen::MatrixXd dq, du, dtau;
   Eigen::VectorXd udot;
 };
-FdDerivatives fd_derivatives(const DynamicsCase& dc) {
+FdDerivatives fd_derivatives(const DynamicsCase& dc, ForceFrames frames = {}) {
   const ModelXd& model = dc.model;
   Data kin = Motion{model, dc.state}.now();
   DynData dyn(model);
   DerivData work(model);
   FdDerivatives out;
-  EXPECT_TRUE(forward_dynamics_derivatives(model, kin, dyn, work, dc.state.tau0, dc.state.taum, dc.state.wF0, dc.state.wFm,
-                                           out.dq, out.du, out.dtau))
-      << dc.label;
+  if (frames.all_inertial())
+    EXPECT_TRUE(forward_dynamics_derivatives(model, kin, dyn, work, dc.state.tau0, dc.state.taum, dc.state.wF0, dc.state.wFm,
+                                             out.dq, out.du, out.dtau))
+        << dc.label;
+  else
+    EXPECT_TRUE(forward_dynamics_derivatives(model, kin, dyn, work, frames, dc.state.tau0, dc.state.taum, dc.state.wF0,
+                                             dc.state.wFm, out.dq, out.du, out.dtau))
+        << dc.label;
   out.udot = work.udot;
   return out;
 }
@@ -153,10 +168,10 @@ TEST(ForwardDynamicsDerivatives, AgainstFiniteDifferences) {
     Eigen::MatrixXd dq(nu, nu), du(nu, nu), dtau(nu, nu);
     for (Eigen::Index k = 0; k < nu; ++k) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(nu);
-      e(k) = kStep;
-      dq.col(k) = (udot_at(dc, e, u, tau) - udot_at(dc, -e, u, tau)) / (2 * kStep);
-      du.col(k) = (udot_at(dc, 0 * e, u + e, tau) - udot_at(dc, 0 * e, u - e, tau)) / (2 * kStep);
-      dtau.col(k) = (udot_at(dc, 0 * e, u, tau + e) - udot_at(dc, 0 * e, u, tau - e)) / (2 * kStep);
+      e(k) = kDifferenceStep;
+      dq.col(k) = (udot_at(dc, e, u, tau) - udot_at(dc, -e, u, tau)) / (2 * kDifferenceStep);
+      du.col(k) = (udot_at(dc, 0 * e, u + e, tau) - udot_at(dc, 0 * e, u - e, tau)) / (2 * kDifferenceStep);
+      dtau.col(k) = (udot_at(dc, 0 * e, u, tau + e) - udot_at(dc, 0 * e, u, tau - e)) / (2 * kDifferenceStep);
     }
     EXPECT_LT(max_abs(d.dq - dq) / std::max(1.0, max_abs(dq)), kForwardFiniteDifferenceRel) << dc.label;
     EXPECT_LT(max_abs(d.du - du) / std::max(1.0, max_abs(du)), kForwardFiniteDifferenceRel) << dc.label;
@@ -219,7 +234,7 @@ Eigen::MatrixXd jacobian_of(const VectorAD& y, int count) {
 }
 
 /// [dtau/dq, dtau/du, dtau/dudot] of inverse dynamics in AutoDiffScalar.
-Eigen::MatrixXd id_jacobian_by_autodiff(const DynamicsCase& dc) {
+Eigen::MatrixXd id_jacobian_by_autodiff(const DynamicsCase& dc, ForceFrames frames = {}) {
   const int nq = dc.model.num_coordinates(), nu = 6 + nq, count = 3 * nu;
   const ModelX<AD> model = dc.model.cast<AD>();
   const Motion motion{dc.model, dc.state};
@@ -231,7 +246,7 @@ Eigen::MatrixXd id_jacobian_by_autodiff(const DynamicsCase& dc) {
   update_kinematics(model, kin, c.R0, c.r0, c.qm, Vector6<AD>(u.head<6>()), u.tail(nq));
   Vector6<AD> tau0;
   VectorAD taum;
-  inverse_dynamics(model, kin, dyn, Vector6<AD>(udot.head<6>()), udot.tail(nq), dc.state.wF0.cast<AD>(),
+  inverse_dynamics(model, kin, dyn, frames, Vector6<AD>(udot.head<6>()), udot.tail(nq), dc.state.wF0.cast<AD>(),
                    Eigen::Matrix<AD, 6, Dynamic>(dc.state.wFm.cast<AD>()), tau0, taum);
   VectorAD tau(nu);
   tau << tau0, taum;
@@ -239,7 +254,7 @@ Eigen::MatrixXd id_jacobian_by_autodiff(const DynamicsCase& dc) {
 }
 
 /// [dudot/dq, dudot/du, dudot/dtau] of forward dynamics in AutoDiffScalar.
-Eigen::MatrixXd fd_jacobian_by_autodiff(const DynamicsCase& dc) {
+Eigen::MatrixXd fd_jacobian_by_autodiff(const DynamicsCase& dc, ForceFrames frames = {}) {
   const int nq = dc.model.num_coordinates(), nu = 6 + nq, count = 3 * nu;
   const ModelX<AD> model = dc.model.cast<AD>();
   const VectorAD delta = seeded(Eigen::VectorXd::Zero(nu), 0, count);
@@ -251,7 +266,7 @@ Eigen::MatrixXd fd_jacobian_by_autodiff(const DynamicsCase& dc) {
   update_kinematics(model, kin, c.R0, c.r0, c.qm, Vector6<AD>(u.head<6>()), u.tail(nq));
   Vector6<AD> u0dot;
   VectorAD umdot;
-  EXPECT_TRUE(forward_dynamics(model, kin, dyn, Vector6<AD>(tau.head<6>()), tau.tail(nq), dc.state.wF0.cast<AD>(),
+  EXPECT_TRUE(forward_dynamics(model, kin, dyn, frames, Vector6<AD>(tau.head<6>()), tau.tail(nq), dc.state.wF0.cast<AD>(),
                                Eigen::Matrix<AD, 6, Dynamic>(dc.state.wFm.cast<AD>()), u0dot, umdot));
   VectorAD udot(nu);
   udot << u0dot, umdot;
@@ -299,8 +314,8 @@ TEST(ForwardDynamicsDerivatives, FloatingBaseDropsTheBaseForceColumns) {
     Eigen::MatrixXd dtaum(6 + nq, nq);
     for (Eigen::Index k = 0; k < nq; ++k) {
       Eigen::VectorXd e = Eigen::VectorXd::Zero(6 + nq);
-      e(6 + k) = kStep;
-      dtaum.col(k) = (udot_at(floating, 0 * e, u, tau + e) - udot_at(floating, 0 * e, u, tau - e)) / (2 * kStep);
+      e(6 + k) = kDifferenceStep;
+      dtaum.col(k) = (udot_at(floating, 0 * e, u, tau + e) - udot_at(floating, 0 * e, u, tau - e)) / (2 * kDifferenceStep);
     }
     EXPECT_LT(max_abs(d.dtau.rightCols(nq) - dtaum) / std::max(1.0, max_abs(dtaum)), kForwardFiniteDifferenceRel) << dc.label;
   }
@@ -369,6 +384,107 @@ TEST(ForwardDynamicsDerivatives, FixedSizeEqualsRuntimeSized) {
     const State s = random_state(rng, m.num_coordinates(), m.num_links());
     if (std::string(t.name) == "serial7") expect_fixed_size_matches<7, 7>(m, s, t.name);
     if (std::string(t.name) == "serial_with_fixed_joints") expect_fixed_size_matches<4, 6>(m, s, t.name);
+  }
+}
+
+
+// --- Forces fixed in their bodies ------------------------------------------------------------
+constexpr ForceFrames kBodyFixed{ForceFrame::body, ForceFrame::body};
+
+TEST(BodyFixedForces, AreTheInertialOnesTurnedByTheBodies) {
+  // forward and inverse dynamics with body-fixed forces against the inertial calls on the
+  // forces turned by hand (R0 for tau0's force and wF0, R_i for link i's wrench): the same
+  // operations after the turn, so equal to round-off of the turn (a few eps of the entries)
+  for (const DynamicsCase& dc : dynamics_cases()) {
+    const Data kin = Motion{dc.model, dc.state}.now();
+    State turned = dc.state;
+    turned.tau0.tail<3>() = kin.R[0] * dc.state.tau0.tail<3>();
+    turned.wF0.head<3>() = kin.R[0] * dc.state.wF0.head<3>();
+    turned.wF0.tail<3>() = kin.R[0] * dc.state.wF0.tail<3>();
+    for (int i = 1; i <= dc.model.num_links(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      turned.wFm.col(i - 1).head<3>() = kin.R[k] * dc.state.wFm.col(i - 1).head<3>();
+      turned.wFm.col(i - 1).tail<3>() = kin.R[k] * dc.state.wFm.col(i - 1).tail<3>();
+    }
+    const DynamicsCase inertial{dc.label, dc.model, turned};
+    const Eigen::VectorXd u = Motion{dc.model, dc.state}.qdot(), zero = Eigen::VectorXd::Zero(u.size());
+    const Eigen::VectorXd udot = udot_at(dc, zero, u, generalized_forces(dc.state), kBodyFixed);
+    SPART_EXPECT_NEAR_REL(udot, udot_at(inertial, zero, u, generalized_forces(turned)), 1e-12, dc.label);
+    // inverse dynamics returns tau0's force in the base frame: R0^T of the inertial one
+    Eigen::VectorXd tau = tau_at(inertial, zero, u, udot);
+    tau.segment<3>(3) = kin.R[0].transpose() * Eigen::Vector3d(tau.segment<3>(3));
+    SPART_EXPECT_NEAR_REL(tau_at(dc, zero, u, udot, kBodyFixed), tau, 1e-12, dc.label);
+    // and it inverts forward dynamics: FD(ID(udot)) = udot, cond(H) eps as kSolveRel
+    SPART_EXPECT_NEAR_REL(udot_at(dc, zero, u, tau_at(dc, zero, u, udot, kBodyFixed), kBodyFixed), udot, kSolveRel, dc.label);
+  }
+}
+
+TEST(BodyFixedForces, DerivativesAgainstAutoDiff) {
+  // the AutoDiffScalar routes turn the forces with the seeded rotations, so they carry the
+  // extra terms of forces that turn with their bodies; tolerance as for the inertial forces
+  for (const DynamicsCase& dc : dynamics_cases()) {
+    const IdDerivatives id = id_derivatives(dc, kBodyFixed);
+    const FdDerivatives fd = fd_derivatives(dc, kBodyFixed);
+    const Eigen::Index nu = id.dq.rows();
+    Eigen::MatrixXd ours(nu, 3 * nu);
+    ours << id.dq, id.du, id.dudot;
+    const Eigen::MatrixXd J_id = id_jacobian_by_autodiff(dc, kBodyFixed);
+    EXPECT_LT(max_abs(ours - J_id) / std::max(1.0, max_abs(J_id)), kAutoDiffRel) << dc.label;
+    ours << fd.dq, fd.du, fd.dtau;
+    const Eigen::MatrixXd J_fd = fd_jacobian_by_autodiff(dc, kBodyFixed);
+    EXPECT_LT(max_abs(ours - J_fd) / std::max(1.0, max_abs(J_fd)), kAutoDiffRel) << dc.label;
+    // the rotating forces change the derivatives: the inertial-force ones differ
+    EXPECT_GT(max_abs(fd.dq - fd_derivatives(dc).dq) / std::max(1.0, max_abs(J_fd)), 1e3 * kAutoDiffRel) << dc.label;
+  }
+}
+
+TEST(BodyFixedForces, DerivativesAlongATrajectoryAgainstFiniteDifferences) {
+  // states along 0.5 s of the plant driven by body-fixed base thrust, body-fixed wrenches and
+  // joint torques (each mixture of frames: base force only, wrenches only, both); at each
+  // state the forward- and inverse-dynamics derivatives against central differences, with the
+  // tolerances of the inertial tests above
+  std::mt19937 rng(41);
+  for (const auto& t : {topologies().front(), topologies().back()}) {
+    const ModelXd model = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
+    State s = random_state(rng, model.num_coordinates(), model.num_links());
+    for (const ForceFrames frames : {ForceFrames{ForceFrame::body, ForceFrame::inertial},
+                                     ForceFrames{ForceFrame::inertial, ForceFrame::body}, kBodyFixed}) {
+      FloatingBasePlant<double, Dynamic, Dynamic> plant(model);
+      auto x = plant_state(s);
+      auto forces = plant_forces(model, s);
+      forces.frames = frames;
+      for (int step = 0; step < 5; ++step) {
+        for (int k = 0; k < 10; ++k) ASSERT_TRUE(plant.step(model, x, 0.01, forces)) << t.name;
+        State at = s;
+        at.R0 = x.base_rotation();
+        at.r0 = x.base_position;
+        at.qm = x.joint_positions;
+        at.u0 = x.base_velocity;
+        at.um = x.joint_rates;
+        const DynamicsCase dc{std::string(t.name) + " step " + std::to_string(step), model, at};
+        const FdDerivatives d = fd_derivatives(dc, frames);
+        const IdDerivatives id = id_derivatives(DynamicsCase{dc.label, model, [&] {
+                                                  State a = at;
+                                                  a.u0dot = d.udot.head<6>();
+                                                  a.umdot = d.udot.tail(d.udot.size() - 6);
+                                                  return a;
+                                                }()},
+                                                frames);
+        const Eigen::VectorXd u = Motion{model, at}.qdot(), tau = generalized_forces(at), udot = d.udot;
+        const Eigen::Index nu = u.size();
+        Eigen::MatrixXd dq(nu, nu), dtau(nu, nu), dtau_dq(nu, nu);
+        for (Eigen::Index c = 0; c < nu; ++c) {
+          Eigen::VectorXd e = Eigen::VectorXd::Zero(nu);
+          e(c) = kDifferenceStep;
+          dq.col(c) = (udot_at(dc, e, u, tau, frames) - udot_at(dc, -e, u, tau, frames)) / (2 * kDifferenceStep);
+          dtau.col(c) = (udot_at(dc, 0 * e, u, tau + e, frames) - udot_at(dc, 0 * e, u, tau - e, frames)) / (2 * kDifferenceStep);
+          dtau_dq.col(c) = (tau_at(dc, e, u, udot, frames) - tau_at(dc, -e, u, udot, frames)) / (2 * kDifferenceStep);
+        }
+        EXPECT_LT(max_abs(d.dq - dq) / std::max(1.0, max_abs(dq)), kForwardFiniteDifferenceRel) << dc.label;
+        EXPECT_LT(max_abs(d.dtau - dtau) / std::max(1.0, max_abs(dtau)), kForwardFiniteDifferenceRel) << dc.label;
+        EXPECT_LT(max_abs(id.dq - dtau_dq) / std::max(1.0, max_abs(dtau_dq)), kFiniteDifferenceRel) << dc.label;
+      }
+    }
   }
 }
 

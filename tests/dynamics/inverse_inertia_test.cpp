@@ -19,8 +19,6 @@ Eigen::MatrixXd inverse_of_H(const ModelXd& model, const Data& kin, bool* ok = n
   return Hinv;
 }
 
-double max_abs(const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); }
-
 // H^-1 H - 1 and H^-1 against Cholesky's inverse: each route rounds through a solve, so the
 // error grows as cond(H) eps; cond(H) reaches 2.8e4 on kuka_iiwa (a 150 kg base against ~1 kg
 // links on the random trees gives up to ~1e4). Measured worst (-O1 and -O3): 4.1e-14 (H^-1 H - 1,

@@ -13,29 +13,11 @@ using PlantX = FloatingBasePlant<double, Dynamic, Dynamic>;
 using StateX = PlantX::State;
 using ForcesX = PlantX::Forces;
 
-StateX plant_state(const State& s) {
-  StateX x(static_cast<int>(s.qm.size()));
-  x.base_attitude = Eigen::Quaterniond(s.R0);
-  x.base_position = s.r0;
-  x.joint_positions = s.qm;
-  x.base_velocity = s.u0;
-  x.joint_rates = s.um;
-  return x;
-}
-ForcesX plant_forces(const ModelXd& model, const State& s) {
-  ForcesX f(model);
-  f.base = s.tau0;
-  f.joints = s.taum;
-  f.base_wrench = s.wF0;
-  f.link_wrenches = s.wFm;
-  return f;
-}
-
 /// x moved by the tangent increment d = [dtheta; dr0; dqm; du0; dum].
 StateX moved(const StateX& x, const Eigen::VectorXd& d) {
   const Eigen::Index n = x.joint_positions.size();
   StateX y = x;
-  y.base_attitude = x.base_attitude * detail::rotation_quaternion(Eigen::Vector3d(d.head<3>()));
+  y.base_attitude = x.base_attitude * rotation_quaternion(Eigen::Vector3d(d.head<3>()));
   y.base_position += d.segment<3>(3);
   y.joint_positions += d.segment(6, n);
   y.base_velocity += d.segment<6>(6 + n);
@@ -59,44 +41,43 @@ StateX stepped(const ModelXd& model, StateX x, double h, const ForcesX& f, StepI
   return x;
 }
 
-double max_abs(const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); }
-
 // Central differences of the step with increment 1e-5: truncation ~1e-10 and rounding
 // eps |x| / 1e-5 ~ 1e-11 relative to the largest entry (entries of order 1 for h = 0.05 s: A is
 // near the identity). Measured worst: 6.8e-10. 1e-7 still fails on any wrong stage term (a
 // stage's weight or step off changes entries by O(h)).
 constexpr double kIncrement = 1e-5;
 constexpr double kFiniteDifferenceRel = 1e-7;
-constexpr double kStep = 0.05;
+constexpr double kTimeStep = 0.05;
 
-void expect_matches_finite_differences(const DynamicsCase& dc, StepIntegrator integrator, const std::string& what) {
-  const ModelXd& model = dc.model;
-  const StateX x = plant_state(dc.state);
-  const ForcesX f = plant_forces(model, dc.state);
+void expect_matches_finite_differences(const ModelXd& model, const StateX& x, const ForcesX& f, StepIntegrator integrator,
+                                       const std::string& what) {
   StepLinearizationData<double, Dynamic, Dynamic> work(model);
   StateX x_next(model.num_coordinates());
   Eigen::MatrixXd A, B;
-  ASSERT_TRUE(linearize_step(model, work, x, kStep, f, integrator, x_next, A, B)) << what;
+  ASSERT_TRUE(linearize_step(model, work, x, kTimeStep, f, integrator, x_next, A, B)) << what;
   // x_next is the plant's step, operation for operation
-  const StateX reference = stepped(model, x, kStep, f, integrator);
+  const StateX reference = stepped(model, x, kTimeStep, f, integrator);
   EXPECT_LT(max_abs(difference(x_next, reference)), 1e-14) << what;
   const Eigen::Index nx = A.rows(), nu = B.cols();
   Eigen::MatrixXd A_fd(nx, nx), B_fd(nx, nu);
   for (Eigen::Index k = 0; k < nx; ++k) {
     Eigen::VectorXd e = Eigen::VectorXd::Zero(nx);
     e(k) = kIncrement;
-    A_fd.col(k) = (difference(stepped(model, moved(x, e), kStep, f, integrator), reference) -
-                   difference(stepped(model, moved(x, -e), kStep, f, integrator), reference)) / (2 * kIncrement);
+    A_fd.col(k) = (difference(stepped(model, moved(x, e), kTimeStep, f, integrator), reference) -
+                   difference(stepped(model, moved(x, -e), kTimeStep, f, integrator), reference)) / (2 * kIncrement);
   }
   for (Eigen::Index k = 0; k < nu; ++k) {
     ForcesX plus = f, minus = f;
     if (k < 6) plus.base(k) += kIncrement, minus.base(k) -= kIncrement;
     else plus.joints(k - 6) += kIncrement, minus.joints(k - 6) -= kIncrement;
-    B_fd.col(k) = (difference(stepped(model, x, kStep, plus, integrator), reference) -
-                   difference(stepped(model, x, kStep, minus, integrator), reference)) / (2 * kIncrement);
+    B_fd.col(k) = (difference(stepped(model, x, kTimeStep, plus, integrator), reference) -
+                   difference(stepped(model, x, kTimeStep, minus, integrator), reference)) / (2 * kIncrement);
   }
   EXPECT_LT(max_abs(A - A_fd) / std::max(1.0, max_abs(A_fd)), kFiniteDifferenceRel) << what << "\n" << A - A_fd;
   EXPECT_LT(max_abs(B - B_fd) / std::max(1.0, max_abs(B_fd)), kFiniteDifferenceRel) << what << "\n" << B - B_fd;
+}
+void expect_matches_finite_differences(const DynamicsCase& dc, StepIntegrator integrator, const std::string& what) {
+  expect_matches_finite_differences(dc.model, plant_state(dc.state), plant_forces(dc.model, dc.state), integrator, what);
 }
 
 TEST(StepLinearization, Rk4AgainstFiniteDifferencesOfTheStep) {
@@ -106,6 +87,32 @@ TEST(StepLinearization, Rk4AgainstFiniteDifferencesOfTheStep) {
 TEST(StepLinearization, SemiImplicitEulerAgainstFiniteDifferencesOfTheStep) {
   for (const DynamicsCase& dc : dynamics_cases())
     expect_matches_finite_differences(dc, StepIntegrator::semi_implicit_euler, dc.label + " euler");
+}
+
+TEST(StepLinearization, BodyFixedForcesAlongATrajectory) {
+  // states along 0.4 s of the plant under base thrust and wrenches fixed in their bodies (each
+  // mixture of frames), both integrators: A and B against finite differences of the step with
+  // the same forces; B's base-force columns are those of the body-fixed thrust
+  std::mt19937 rng(43);
+  for (const auto& t : {topologies().front(), topologies().back()}) {
+    const ModelXd model = random_tree(t.parents, rng, JointMix::mixed, t.fixed, t.frames);
+    const State s = random_state(rng, model.num_coordinates(), model.num_links());
+    for (const ForceFrames frames : {ForceFrames{ForceFrame::body, ForceFrame::inertial},
+                                     ForceFrames{ForceFrame::inertial, ForceFrame::body},
+                                     ForceFrames{ForceFrame::body, ForceFrame::body}}) {
+      PlantX plant(model);
+      StateX x = plant_state(s);
+      ForcesX f = plant_forces(model, s);
+      f.frames = frames;
+      for (int k = 0; k < 4; ++k) {
+        for (int i = 0; i < 10; ++i) ASSERT_TRUE(plant.step(model, x, 0.01, f)) << t.name;
+        const std::string what = std::string(t.name) + " frames " + std::to_string(int(frames.base_force)) +
+                                 std::to_string(int(frames.wrenches)) + " at " + std::to_string(k);
+        expect_matches_finite_differences(model, x, f, StepIntegrator::rk4, what + " rk4");
+        expect_matches_finite_differences(model, x, f, StepIntegrator::semi_implicit_euler, what + " euler");
+      }
+    }
+  }
 }
 
 TEST(StepLinearization, FreeFloatingAtRestHasUnitEigenvalues) {
@@ -125,7 +132,7 @@ TEST(StepLinearization, FreeFloatingAtRestHasUnitEigenvalues) {
       StepLinearizationData<double, Dynamic, Dynamic> work(model);
       StateX x_next(static_cast<int>(n));
       Eigen::MatrixXd A, B;
-      ASSERT_TRUE(linearize_step(model, work, plant_state(s), kStep, plant_forces(model, s), integrator, x_next, A, B));
+      ASSERT_TRUE(linearize_step(model, work, plant_state(s), kTimeStep, plant_forces(model, s), integrator, x_next, A, B));
       EXPECT_LT(max_abs(g * A - g) / max_abs(g), 1e-12) << dc.label;
       const Eigen::VectorXcd lambda = A.eigenvalues();
       EXPECT_LT((lambda.array() - 1.0).abs().maxCoeff(), 1e-6) << dc.label;
@@ -167,7 +174,7 @@ TEST(StepLinearization, Rk4KeepsTheMomentaOfAMovingFreeFlight) {
     StepLinearizationData<double, Dynamic, Dynamic> work(model);
     StateX x_next(model.num_coordinates());
     Eigen::MatrixXd A, B;
-    ASSERT_TRUE(linearize_step(model, work, x, kStep, plant_forces(model, s), StepIntegrator::rk4, x_next, A, B));
+    ASSERT_TRUE(linearize_step(model, work, x, kTimeStep, plant_forces(model, s), StepIntegrator::rk4, x_next, A, B));
     const Eigen::MatrixXd G = momenta_gradient(model, x);
     EXPECT_LT(max_abs(momenta_gradient(model, x_next) * A - G) / max_abs(G), 3e-5) << dc.label;
   }
@@ -182,12 +189,7 @@ void expect_fixed_equals_runtime(const Model<double, N, NB>& fixed, unsigned see
   const int n = fixed.num_coordinates();
   std::mt19937 rng(seed);
   const State s = random_state(rng, n, fixed.num_links());
-  FloatingBaseState<double, N> x;
-  x.base_attitude = Eigen::Quaterniond(s.R0);
-  x.base_position = s.r0;
-  x.joint_positions = s.qm;
-  x.base_velocity = s.u0;
-  x.joint_rates = s.um;
+  const FloatingBaseState<double, N> x = plant_state<N>(s);
   GeneralizedForces<double, N, NB> f;
   f.base = s.tau0;
   f.joints = s.taum;

@@ -47,6 +47,33 @@ struct Motion {
   }
 };
 
+/// The largest |entry| of a (0 for an empty matrix).
+inline double max_abs(const Eigen::MatrixXd& a) { return a.size() == 0 ? 0.0 : a.cwiseAbs().maxCoeff(); }
+
+/// The plant's state of s (attitude R0 as a quaternion, r0, qm, u0, um), at fixed or runtime size.
+template <int N = Dynamic>
+FloatingBaseState<double, N> plant_state(const State& s) {
+  FloatingBaseState<double, N> x;
+  if constexpr (N == Dynamic) x = FloatingBaseState<double, N>(static_cast<int>(s.qm.size()));
+  x.base_attitude = Eigen::Quaterniond(s.R0);
+  x.base_position = s.r0;
+  x.joint_positions = s.qm;
+  x.base_velocity = s.u0;
+  x.joint_rates = s.um;
+  return x;
+}
+
+/// The plant's forces of s: tau0, taum and the external wrenches wF0, wFm (inertial frame).
+template <int N, int NB>
+GeneralizedForces<double, N, NB> plant_forces(const Model<double, N, NB>& model, const State& s) {
+  GeneralizedForces<double, N, NB> f(model);
+  f.base = s.tau0;
+  f.joints = s.taum;
+  f.base_wrench = s.wF0;
+  f.link_wrenches = s.wFm;
+  return f;
+}
+
 inline Eigen::VectorXd stacked(const Array<Vector6<double>, Dynamic>& v) {
   Eigen::VectorXd out(6 * static_cast<Eigen::Index>(v.size()));
   for (std::size_t i = 0; i < v.size(); ++i) out.segment<6>(6 * static_cast<Eigen::Index>(i)) = v[i];

@@ -50,6 +50,10 @@ struct DynamicsData {
   /// Q_i = K_i + tr(G_i) 1 - G_i, with G_i = sum m_j (v_j - v_i)(r_j - r_i)^T, K_i = sum [omega_j x] I_j.
   Array<Vector3<Scalar>, NBodies> relative_momentum{};
   Array<Matrix3<Scalar>, NBodies> convective_moment{};
+  /// The calls that take ForceFrames: the applied forces in inertial components (tau0's force
+  /// part, the base's and each link's wrench), as the recursions use them.
+  Vector6<Scalar> inertial_base_force = Vector6<Scalar>::Zero(), inertial_base_wrench = Vector6<Scalar>::Zero();
+  Matrix6N<Scalar, NB> inertial_link_wrenches;
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
   DynamicsData() {
@@ -60,6 +64,7 @@ struct DynamicsData {
 
   void resize(int num_bodies, int num_coordinates) {
     joint_motion_at_base.setZero(num_coordinates, 6);
+    inertial_link_wrenches.setZero(6, num_bodies - 1);
     detail::resize_if_dynamic<RigidInertia<Scalar>, NBodies>(composite, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(motion_rate, num_bodies);

@@ -3,6 +3,7 @@
 // dense route through H and a Cholesky solve for comparison.
 #pragma once
 
+#include "spart/dynamics/force_frames.hpp"
 #include "spart/dynamics/generalized_inertia.hpp"
 #include "spart/dynamics/inverse_dynamics.hpp"
 #include "spart/dynamics/solve_6x6.hpp"
@@ -127,6 +128,22 @@ bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
     kin.twist_rate[k] = a;
   }
   return ok && x.allFinite();
+}
+
+/// forward_dynamics with the applied forces in the given frames: tau0's force part and the
+/// external wrenches each either inertial or fixed in their bodies (ForceFrames). They are
+/// turned into inertial components (dyn.inertial_*) with the rotations of update_kinematics,
+/// then forward_dynamics runs on them. Returns false as forward_dynamics does.
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class D0d, class DMd>
+bool forward_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                      DynamicsData<Scalar, N, NB>& dyn, ForceFrames frames, const Eigen::MatrixBase<DT0>& tau0,
+                      const Eigen::MatrixBase<DTm>& taum, const Eigen::MatrixBase<DF0>& wF0,
+                      const Eigen::MatrixBase<DFm>& wFm, D0d&& u0dot, DMd&& umdot) noexcept {
+  if (frames.all_inertial())
+    return forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, std::forward<D0d>(u0dot), std::forward<DMd>(umdot));
+  detail::inertial_forces(model, kin, dyn, frames, tau0, wF0, wFm);
+  return forward_dynamics(model, kin, dyn, dyn.inertial_base_force, taum, dyn.inertial_base_wrench,
+                          dyn.inertial_link_wrenches, std::forward<D0d>(u0dot), std::forward<DMd>(umdot));
 }
 
 /// The same accelerations through the dense equation of motion: H by generalized_inertia,

@@ -2,11 +2,53 @@
 // dynamics with respect to the configuration, the velocities and the generalized forces.
 #pragma once
 
+#include "spart/dynamics/force_frames.hpp"
 #include "spart/dynamics/forward_dynamics.hpp"
 #include "spart/dynamics/inverse_dynamics_derivatives.hpp"
 #include "spart/dynamics/inverse_generalized_inertia.hpp"
 
 namespace spart {
+
+namespace detail {
+/// forward_dynamics_derivatives with the forces in inertial components; loads_turn_with_bodies
+/// as for detail::inverse_dynamics_derivatives.
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
+bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
+                                  const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                                  bool loads_turn_with_bodies, DQ& dudot_dq, DU& dudot_du, DT& dudot_dtau) noexcept {
+  const int nq = model.num_coordinates(), nu = 6 + nq;
+  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
+    dudot_dq.derived().resize(nu, nu);
+  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic || detail::Plain<DU>::ColsAtCompileTime == Dynamic)
+    dudot_du.derived().resize(nu, nu);
+  eigen_assert(dudot_dq.rows() == nu && dudot_dq.cols() == nu && dudot_du.rows() == nu && dudot_du.cols() == nu);
+  bool ok;
+  {
+    auto umdot = detail::joint_part<N>(work.udot, nq);
+    ok = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
+  }
+  detail::inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
+                                       wF0, wFm, loads_turn_with_bodies, work.dtau_dq, work.dtau_du, work.inertia_matrix);
+  // H^-1 from the articulated inertias forward dynamics left in dyn (inverse dynamics does not
+  // touch them): inverse_generalized_inertia without its first pass
+  if constexpr (detail::Plain<DT>::RowsAtCompileTime == Dynamic || detail::Plain<DT>::ColsAtCompileTime == Dynamic)
+    dudot_dtau.derived().resize(nu, nu);
+  Matrix6<Scalar> W0;
+  ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
+  ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
+  if constexpr (detail::blocked_products<N>) {
+    dudot_dq.noalias() = (-dudot_dtau) * work.dtau_dq;  // (the sign folds into the product)
+    dudot_du.noalias() = (-dudot_dtau) * work.dtau_du;
+  } else {
+    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
+    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
+  }
+  return ok;
+}
+
+}  // namespace detail
 
 /// The derivatives of udot = [u0dot; umdot] = forward_dynamics(q, u, tau, wF) with respect to
 /// the configuration increment delta = [dtheta; dr0; dqm], to u and to tau = [tau0; taum], each
@@ -28,32 +70,40 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
-  const int nq = model.num_coordinates(), nu = 6 + nq;
-  if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
-    dudot_dq.derived().resize(nu, nu);
-  if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic || detail::Plain<DU>::ColsAtCompileTime == Dynamic)
-    dudot_du.derived().resize(nu, nu);
-  eigen_assert(dudot_dq.rows() == nu && dudot_dq.cols() == nu && dudot_du.rows() == nu && dudot_du.cols() == nu);
-  bool ok;
-  {
-    auto umdot = detail::joint_part<N>(work.udot, nq);
-    ok = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
-  }
-  inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
-                               wF0, wFm, work.dtau_dq, work.dtau_du, work.inertia_matrix);
-  // H^-1 from the articulated inertias forward dynamics left in dyn (inverse dynamics does not
-  // touch them): inverse_generalized_inertia without its first pass
-  if constexpr (detail::Plain<DT>::RowsAtCompileTime == Dynamic || detail::Plain<DT>::ColsAtCompileTime == Dynamic)
-    dudot_dtau.derived().resize(nu, nu);
-  Matrix6<Scalar> W0;
-  ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
-  ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-  if constexpr (detail::blocked_products<N>) {
-    dudot_dq.noalias() = (-dudot_dtau) * work.dtau_dq;  // (the sign folds into the product)
-    dudot_du.noalias() = (-dudot_dtau) * work.dtau_du;
-  } else {
-    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
-    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
+  return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, false, dudot_dq, dudot_du,
+                                              dudot_dtau);
+}
+
+/// forward_dynamics_derivatives with the applied forces in the given frames (ForceFrames), as
+/// forward_dynamics with ForceFrames; the columns of dudot_dtau are those of tau as given. With
+/// tau_inertial = T(q) tau (T turns tau0's force by R0 when it is fixed in the base),
+/// H udot = T tau - (C u - N^T wF) gives dudot/dq = H^-1 (dT/dq tau - dtau_ID/dq), where the
+/// inverse-dynamics derivatives let the wrenches fixed in their bodies turn with them, and
+/// dudot/dtau = H^-1 T.
+template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
+bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  ForceFrames frames, const Eigen::MatrixBase<DT0>& tau0,
+                                  const Eigen::MatrixBase<DTm>& taum, const Eigen::MatrixBase<DF0>& wF0,
+                                  const Eigen::MatrixBase<DFm>& wFm, DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
+  if (frames.all_inertial())
+    return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, false, dudot_dq, dudot_du,
+                                                dudot_dtau);
+  detail::inertial_forces(model, kin, dyn, frames, tau0, wF0, wFm);
+  const bool ok = detail::forward_dynamics_derivatives(model, kin, dyn, work, dyn.inertial_base_force, taum,
+                                                       dyn.inertial_base_wrench, dyn.inertial_link_wrenches,
+                                                       frames.wrenches == ForceFrame::body, dudot_dq, dudot_du, dudot_dtau);
+  if (frames.base_force == ForceFrame::inertial) return ok;
+  // T's rotation: d(R0 f_b)/dtheta_c = R0 (e_c x f_b), through H^-1's force columns; then
+  // those columns times R0
+  const Matrix3<Scalar>& R0 = kin.R[0];
+  const Vector3<Scalar> fb = tau0.template tail<3>();
+  Matrix3<Scalar> turn;  // column c: R0 (e_c x f_b)
+  for (int c = 0; c < 3; ++c) detail::multiply_to(R0, Vector3<Scalar>(Vector3<Scalar>::Unit(c).cross(fb)), turn.col(c));
+  for (Eigen::Index r = 0; r < dudot_dtau.rows(); ++r) {
+    const Eigen::Matrix<Scalar, 1, 3> force_columns = dudot_dtau.row(r).template segment<3>(3);
+    dudot_dq.row(r).template head<3>() += force_columns * turn;
+    dudot_dtau.row(r).template segment<3>(3) = force_columns * R0;
   }
   return ok;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spart/dynamics/composite_inertia.hpp"
+#include "spart/dynamics/force_frames.hpp"
 #include "spart/dynamics/solve_6x6.hpp"
 
 namespace spart {
@@ -66,6 +67,29 @@ void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, 
   detail::newton_euler_inward(model, kin, dyn, wF0, wFm, tau0, taum);
 }
 
+/// inverse_dynamics with the applied forces in the given frames (ForceFrames): the external
+/// wrenches wF0, wFm as given (inertial, or fixed in their bodies), and tau0's force part
+/// returned in the frame asked for (R0^T times the inertial force for ForceFrame::body). The
+/// wrenches are turned into inertial components (dyn.inertial_*) with the rotations of
+/// update_kinematics.
+template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DT0, class DTm>
+void inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                      DynamicsData<Scalar, N, NB>& dyn, ForceFrames frames, const Eigen::MatrixBase<D0d>& u0dot,
+                      const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
+                      const Eigen::MatrixBase<DFm>& wFm, DT0&& tau0, DTm&& taum) noexcept {
+  if (frames.wrenches == ForceFrame::inertial) {
+    inverse_dynamics(model, kin, dyn, u0dot, umdot, wF0, wFm, tau0, std::forward<DTm>(taum));
+  } else {
+    detail::inertial_forces(model, kin, dyn, frames, Vector6<Scalar>::Zero(), wF0, wFm);
+    inverse_dynamics(model, kin, dyn, u0dot, umdot, dyn.inertial_base_wrench, dyn.inertial_link_wrenches, tau0,
+                     std::forward<DTm>(taum));
+  }
+  if (frames.base_force == ForceFrame::body) {
+    const Vector3<Scalar> f = tau0.template tail<3>();
+    detail::multiply_to(kin.R[0].transpose(), f, tau0.template tail<3>());
+  }
+}
+
 /// Floating base (tau0 = 0, SPART's Floating_ID): the base acceleration u0dot and the joint
 /// forces taum that give the joint accelerations umdot under the wrenches wF0, wFm.
 /// Inverse dynamics is affine in u0dot, so one pass with u0dot = 0 gives the base force b0;
@@ -101,6 +125,20 @@ bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData
     if (i > 0 && c >= 0) taum(c) += dyn.motion[k].dot(dyn.composite[k].apply(a));
   }
   return positive && x.allFinite();
+}
+
+/// floating_inverse_dynamics with the external wrenches in the given frame (frames.wrenches;
+/// tau0 is zero, so frames.base_force has no effect).
+template <class Scalar, int N, int NB, class DMd, class DF0, class DFm, class D0d, class DTm>
+bool floating_inverse_dynamics(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                               DynamicsData<Scalar, N, NB>& dyn, ForceFrames frames, const Eigen::MatrixBase<DMd>& umdot,
+                               const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm, D0d&& u0dot,
+                               DTm&& taum) noexcept {
+  if (frames.wrenches == ForceFrame::inertial)
+    return floating_inverse_dynamics(model, kin, dyn, umdot, wF0, wFm, std::forward<D0d>(u0dot), std::forward<DTm>(taum));
+  detail::inertial_forces(model, kin, dyn, frames, Vector6<Scalar>::Zero(), wF0, wFm);
+  return floating_inverse_dynamics(model, kin, dyn, umdot, dyn.inertial_base_wrench, dyn.inertial_link_wrenches,
+                                   std::forward<D0d>(u0dot), std::forward<DTm>(taum));
 }
 
 }  // namespace spart

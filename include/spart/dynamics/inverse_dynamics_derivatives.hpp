@@ -4,29 +4,12 @@
 #pragma once
 
 #include "spart/dynamics/derivatives_data.hpp"
+#include "spart/dynamics/force_frames.hpp"
 #include "spart/dynamics/inverse_dynamics.hpp"
 
 namespace spart {
 
 namespace detail {
-/// a x b for motion vectors [angular; linear at one point]: how b changes as the frame it is
-/// fixed in moves with a.
-template <class DA, class DB>
-SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_motion(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DB>& b) noexcept {
-  Vector6<typename DA::Scalar> out;
-  assign_cross(out.template head<3>(), a.template head<3>(), b.template head<3>());
-  out.template tail<3>() = a.template head<3>().cross(b.template tail<3>()) + a.template tail<3>().cross(b.template head<3>());
-  return out;
-}
-/// a x* f for a motion vector a and a wrench f [torque; force] about the same point.
-template <class DA, class DF>
-SPART_ALWAYS_INLINE Vector6<typename DA::Scalar> cross_force(const Eigen::MatrixBase<DA>& a, const Eigen::MatrixBase<DF>& f) noexcept {
-  Vector6<typename DA::Scalar> out;
-  out.template head<3>() = a.template head<3>().cross(f.template head<3>()) + a.template tail<3>().cross(f.template tail<3>());
-  assign_cross(out.template tail<3>(), a.template head<3>(), f.template tail<3>());
-  return out;
-}
-
 /// The joint-force vector [tau0; taum]'s two parts as the expressions inverse_dynamics writes.
 template <int N, class Derived>
 auto joint_part(Eigen::MatrixBase<Derived>& v, int nq) noexcept {
@@ -36,14 +19,14 @@ auto joint_part(Eigen::MatrixBase<Derived>& v, int nq) noexcept {
 
 /// The subtree wrench derivatives of one motion column (docs/dynamics.md, "Derivatives"):
 /// M psi_ddot + B psi_dot - E omega (along a coordinate) and M d + B s (along its rate), with
-/// B = [coriolis, 0; -2 [momentum x], 0] and E = [load_moment; [load_force x]] of the subtree.
+/// B = [wrench_by_twist, 0; -2 [momentum x], 0] and E = [load_moment; [load_force x]] of the subtree.
 template <class Scalar, int N, int NB>
 struct SubtreeWrenchRates {
   const DerivativesData<Scalar, N, NB>& d;
   std::size_t k;
-  Vector6<Scalar> coriolis(const Vector6<Scalar>& psi) const noexcept {
+  Vector6<Scalar> by_twist(const Vector6<Scalar>& psi) const noexcept {
     Vector6<Scalar> out;
-    out.template head<3>().noalias() = d.coriolis[k] * psi.template head<3>();
+    out.template head<3>().noalias() = d.wrench_by_twist[k] * psi.template head<3>();
     out.template tail<3>() = Scalar(-2) * d.momentum[k].cross(psi.template head<3>());
     return out;
   }
@@ -57,7 +40,7 @@ struct SubtreeWrenchRates {
   /// zero) and E^T s.
   void row_factors(const Vector6<Scalar>& s, Vector6<Scalar>& Ms, Vector3<Scalar>& Bs, Vector3<Scalar>& Es) const noexcept {
     d.inertia[k].apply_to(s, Ms);
-    Bs.noalias() = d.coriolis[k].transpose() * s.template head<3>();
+    Bs.noalias() = d.wrench_by_twist[k].transpose() * s.template head<3>();
     Bs += Scalar(2) * d.momentum[k].cross(s.template tail<3>());
     Es.noalias() = d.load_moment[k].transpose() * s.template head<3>();
     Es -= d.load_force[k].cross(s.template tail<3>());
@@ -65,28 +48,17 @@ struct SubtreeWrenchRates {
 };
 }  // namespace detail
 
-/// Flying base: the derivatives of [tau0; taum] = inverse_dynamics(q, u, udot, wF) (tau0 =
-/// [torque, base frame; force, inertial]) with respect to the configuration increment
-/// delta = [dtheta; dr0; dqm] (R0 <- R0 exp([dtheta x]), dtheta in the base frame; r0 <- r0 + dr0;
-/// qm <- qm + dqm), to u = [u0; um] and to udot (= H), each (6 + n) x (6 + n), with the external
-/// wrenches wF0, wFm held fixed in the inertial frame at the centres of mass.
-/// In one fixed frame (inertial axes, point o = r0), perturbing coordinate j moves j's subtree
-/// rigidly along its motion vector s_j: in the subtree's own frame the twists change by
-/// Psi_dot_j = t_parent x s_j and the twist rates by Psi_ddot_j + Psi_dot_j x t, so that the
-/// subtree's wrench changes by M Psi_ddot + B Psi_dot - E omega_j, with M, B, E the subtree sums.
-/// Entry (i, j), j on i's path to the base: s_i . (that, summed over i's subtree); j below i:
-/// s_i . (j's subtree change + s_j x* F_j) (F_j: the wrench j's joint transmits). The velocity
-/// columns are alike (docs/dynamics.md, "Derivatives"). O(n) per body, then a few 6-vector
-/// products per entry along each joint's path: O(n depth).
-/// Also writes tau into work.tau, the twist rates into kin.twist_rate and dyn as inverse_dynamics
-/// does. Needs update_kinematics. Non-finite input propagates to the outputs. Dynamic outputs
-/// are resized if needed.
+namespace detail {
+/// inverse_dynamics_derivatives with the external wrenches wF0, wFm in inertial components;
+/// loads_turn_with_bodies: they are fixed in their bodies (turned into inertial components at
+/// this configuration), so that in a frame moving with a subtree they do not change and add
+/// nothing to E.
 template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
 void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
                                   const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                                  DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
+                                  bool loads_turn_with_bodies, DQ& dtau_dq, DU& dtau_du, DH& dtau_dudot) noexcept {
   const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
   if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
     dtau_dq.derived().resize(nu, nu);
@@ -125,7 +97,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     // -2 [m vc x] below it (the derivative of M tdot + t x* M t along the twist). J is
     // symmetric, so the first two are X + X^T with X = [w x] J, and [a x][b x] = b a^T - (a.b) 1.
     const Vector3<Scalar> v = t.template tail<3>(), h = M.first_moment;
-    Matrix3<Scalar>& Bk = work.coriolis[k];
+    Matrix3<Scalar>& Bk = work.wrench_by_twist[k];
     for (int col = 0; col < 3; ++col) detail::assign_cross(Bk.col(col), w, M.rotational.col(col));
     Bk += Bk.transpose().eval();
     Bk.noalias() -= h * v.transpose();
@@ -133,8 +105,11 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     Bk.diagonal().array() += Scalar(2) * v.dot(h);
     Bk -= skew(Vector3<Scalar>(M.rotational * w + h.cross(v)));
     work.momentum[k] = m * vc;
-    // E's top block [n x] + [(r - o) x][f x] = [n x] + f c^T - (c.f) 1
-    const Vector6<Scalar> load = i == 0 ? Vector6<Scalar>(wF0) : Vector6<Scalar>(wFm.col(i - 1));
+    // E's top block [n x] + [(r - o) x][f x] = [n x] + f c^T - (c.f) 1; loads fixed in their
+    // bodies move with them and add nothing
+    const Vector6<Scalar> load = loads_turn_with_bodies ? Vector6<Scalar>::Zero()
+                                 : i == 0              ? Vector6<Scalar>(wF0)
+                                                       : Vector6<Scalar>(wFm.col(i - 1));
     const Vector3<Scalar> f = load.template tail<3>();
     work.load_moment[k] = skew(Vector3<Scalar>(load.template head<3>()));
     work.load_moment[k].noalias() += f * c.transpose();
@@ -147,7 +122,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     work.inertia[p].mass += work.inertia[k].mass;
     work.inertia[p].first_moment += work.inertia[k].first_moment;
     work.inertia[p].rotational += work.inertia[k].rotational;
-    work.coriolis[p] += work.coriolis[k];
+    work.wrench_by_twist[p] += work.wrench_by_twist[k];
     work.momentum[p] += work.momentum[k];
     work.load_moment[p] += work.load_moment[k];
     work.load_force[p] += work.load_force[k];
@@ -161,16 +136,16 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     const auto p = static_cast<std::size_t>(b.parent);
     const Vector6<Scalar> s = shift_twist(joint_twist_vector(model, kin, i), Vector3<Scalar>(o - kin.r[k]));
     work.motion[k] = s;
-    const Vector6<Scalar> psi_dot = detail::cross_motion(work.twist[p], s);
-    const Vector6<Scalar> psi_ddot = detail::cross_motion(work.twist_rate[p], s) + detail::cross_motion(work.twist[p], psi_dot);
-    work.motion_rate[k] = psi_dot;
-    work.motion_acceleration[k] = psi_ddot;
+    const Vector6<Scalar> psi_dot = cross_motion(work.twist[p], s);
+    const Vector6<Scalar> psi_ddot = cross_motion(work.twist_rate[p], s) + cross_motion(work.twist[p], psi_dot);
+    work.twist_by_q[k] = psi_dot;
+    work.twist_rate_by_q[k] = psi_ddot;
     const detail::SubtreeWrenchRates<Scalar, N, NB> subtree{work, k};
     const Vector6<Scalar> F = shift_wrench(dyn.wrench[k], Vector3<Scalar>(kin.r[k] - o));
-    work.wrench_by_q[k] = work.inertia[k].apply(psi_ddot) + subtree.coriolis(psi_dot) - subtree.load(s.template head<3>()) +
-                          detail::cross_force(s, F);
-    work.wrench_by_u[k] = Scalar(2) * work.inertia[k].apply(psi_dot) + subtree.coriolis(s);
-    subtree.row_factors(s, work.inertia_motion[k], work.coriolis_motion[k], work.load_motion[k]);
+    work.wrench_by_q[k] = work.inertia[k].apply(psi_ddot) + subtree.by_twist(psi_dot) - subtree.load(s.template head<3>()) +
+                          cross_force(s, F);
+    work.wrench_by_u[k] = Scalar(2) * work.inertia[k].apply(psi_dot) + subtree.by_twist(s);
+    subtree.row_factors(s, work.row_inertia[k], work.row_wrench_by_twist[k], work.row_load[k]);
   }
   // the base's six columns: S0 = diag(R0, 1) about o = r0; a turn dtheta moves the system
   // about r0 (Psi_dot = [0; v0 x w], Psi_ddot = [0; a0 x w], rate column [w0 x w; 2 v0 x w],
@@ -198,17 +173,17 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     const int ci = model.bodies()[k].coordinate;
     if (ci < 0) continue;
     const int ri = 6 + ci;
-    const Vector6<Scalar>& Ms = work.inertia_motion[k];
-    const Vector3<Scalar>& Bs = work.coriolis_motion[k];
-    const Vector3<Scalar>& Es = work.load_motion[k];
+    const Vector6<Scalar>& Ms = work.row_inertia[k];
+    const Vector3<Scalar>& Bs = work.row_wrench_by_twist[k];
+    const Vector3<Scalar>& Es = work.row_load[k];
     for (int j = i; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
       const auto kj = static_cast<std::size_t>(j);
       const int cj = model.bodies()[kj].coordinate;
       if (cj < 0) continue;
       const int rj = 6 + cj;
       const Vector6<Scalar>& s = work.motion[kj];
-      const Vector6<Scalar>& psi_dot = work.motion_rate[kj];
-      dtau_dq(ri, rj) = detail::dot6(Ms, work.motion_acceleration[kj]) + Bs.dot(psi_dot.template head<3>()) -
+      const Vector6<Scalar>& psi_dot = work.twist_by_q[kj];
+      dtau_dq(ri, rj) = detail::dot6(Ms, work.twist_rate_by_q[kj]) + Bs.dot(psi_dot.template head<3>()) -
                         Es.dot(s.template head<3>());
       dtau_du(ri, rj) = Scalar(2) * detail::dot6(Ms, psi_dot) + Bs.dot(s.template head<3>());
       dtau_dudot(ri, rj) = dtau_dudot(rj, ri) = detail::dot6(Ms, s);
@@ -244,6 +219,69 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
       dtau_dudot(r, c) = detail::dot6(Ms, S0.col(c));
     }
   }
+}
+
+}  // namespace detail
+
+/// Flying base: the derivatives of [tau0; taum] = inverse_dynamics(q, u, udot, wF) (tau0 =
+/// [torque, base frame; force, inertial]) with respect to the configuration increment
+/// delta = [dtheta; dr0; dqm] (R0 <- R0 exp([dtheta x]), dtheta in the base frame; r0 <- r0 + dr0;
+/// qm <- qm + dqm), to u = [u0; um] and to udot (= H), each (6 + n) x (6 + n), with the external
+/// wrenches wF0, wFm held fixed in the inertial frame at the centres of mass.
+/// In one fixed frame (inertial axes, point o = r0), perturbing coordinate j moves j's subtree
+/// rigidly along its motion vector s_j: in the subtree's own frame the twists change by
+/// Psi_dot_j = t_parent x s_j and the twist rates by Psi_ddot_j + Psi_dot_j x t, so that the
+/// subtree's wrench changes by M Psi_ddot + B Psi_dot - E omega_j, with M, B, E the subtree sums.
+/// Entry (i, j), j on i's path to the base: s_i . (that, summed over i's subtree); j below i:
+/// s_i . (j's subtree change + s_j x* F_j) (F_j: the wrench j's joint transmits). The velocity
+/// columns are alike (docs/dynamics.md, "Derivatives"). O(n) per body, then a few 6-vector
+/// products per entry along each joint's path: O(n depth).
+/// Also writes tau into work.tau, the twist rates into kin.twist_rate and dyn as inverse_dynamics
+/// does. Needs update_kinematics. Non-finite input propagates to the outputs. Dynamic outputs
+/// are resized if needed.
+template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
+void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
+                                  const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
+                                  DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
+  detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, false, dtau_dq, dtau_du, dtau_dudot);
+}
+
+/// inverse_dynamics_derivatives with the applied forces in the given frames (ForceFrames), as
+/// inverse_dynamics with ForceFrames: wrenches fixed in their bodies turn with them as the
+/// configuration changes, and with frames.base_force = body the rows of tau0's force are those
+/// of R0^T f (which also turns with dtheta: d(R0^T f)/dtheta gains [(R0^T f) x]).
+template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
+void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
+                                  DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
+                                  ForceFrames frames, const Eigen::MatrixBase<D0d>& u0dot,
+                                  const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
+                                  const Eigen::MatrixBase<DFm>& wFm, DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
+  if (frames.wrenches == ForceFrame::inertial) {
+    detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, false, dtau_dq, dtau_du, dtau_dudot);
+  } else {
+    detail::inertial_forces(model, kin, dyn, frames, Vector6<Scalar>::Zero(), wF0, wFm);
+    detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, dyn.inertial_base_wrench,
+                                         dyn.inertial_link_wrenches, true, dtau_dq, dtau_du, dtau_dudot);
+  }
+  if (frames.base_force == ForceFrame::inertial) return;
+  // the force rows of R0^T f: each column turned by R0^T; the turn dtheta adds f_b x e_c
+  const Matrix3<Scalar> Rt = kin.R[0].transpose();
+  const auto turn_rows = [&](auto& m) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      const Vector3<Scalar> v = m.col(c).template segment<3>(3);
+      detail::multiply_to(Rt, v, m.col(c).template segment<3>(3));
+    }
+  };
+  turn_rows(dtau_dq);
+  turn_rows(dtau_du);
+  turn_rows(dtau_dudot);
+  const Vector3<Scalar> f = work.tau.template segment<3>(3);
+  Vector3<Scalar> fb;
+  detail::multiply_to(Rt, f, fb);
+  work.tau.template segment<3>(3) = fb;
+  for (int c = 0; c < 3; ++c) dtau_dq.col(c).template segment<3>(3) += fb.cross(Vector3<Scalar>::Unit(c));
 }
 
 }  // namespace spart

@@ -5,19 +5,23 @@
 #include "spart/dynamics/forward_dynamics.hpp"
 #include "spart/kinematics/update_kinematics.hpp"
 #include "spart/simulation/rk4.hpp"
+#include "spart/so3.hpp"
 
 namespace spart {
 
 /// Everything that drives the plant: base generalized force tau0 = [torque (base frame); force],
 /// joint forces taum, and external wrenches [torque; force] at the base's and each link's CoM
-/// (inertial frame; one column per link, fixed-joint links included). Zero by default; for a
-/// Dynamic model build it from the model (the default one is empty).
+/// (one column per link, fixed-joint links included). The frames say where tau0's force and the
+/// wrenches are fixed: inertial (the default) or in their bodies, turning with them (a
+/// spacecraft's thrusters). Zero by default; for a Dynamic model build it from the model (the
+/// default one is empty).
 template <class Scalar, int N, int NB = N>
 struct GeneralizedForces {
   Vector6<Scalar> base = Vector6<Scalar>::Zero();
   VectorN<Scalar, N> joints = detail::default_vector<Scalar, N>(Scalar(0));
   Vector6<Scalar> base_wrench = Vector6<Scalar>::Zero();
   Matrix6N<Scalar, NB> link_wrenches = default_wrenches();
+  ForceFrames frames{};
 
   GeneralizedForces() = default;
   explicit GeneralizedForces(const Model<Scalar, N, NB>& model)
@@ -63,12 +67,18 @@ class FloatingBasePlant {
   bool step_semi_implicit_euler(const Model<Scalar, N, NB>& model, State& x, Scalar h, const Forces& forces) noexcept {
     x.base_attitude.normalize();  // as RungeKutta4::step: the dynamics see a rotation
     const bool ok = rate(model, x, forces, rate_);
-    x.base_velocity += h * rate_.base_acceleration;
-    x.joint_rates += h * rate_.joint_accelerations;
+    semi_implicit_euler_update(x, rate_, h);
+    return ok;
+  }
+
+  /// Semi-implicit Euler's update of x by h given the rate r at x: u first, then the
+  /// configuration with the new u (step_semi_implicit_euler's last part, and its linearization's).
+  static void semi_implicit_euler_update(State& x, const Rate& r, Scalar h) noexcept {
+    x.base_velocity += h * r.base_acceleration;
+    x.joint_rates += h * r.joint_accelerations;
     x.base_position += h * x.base_velocity.template tail<3>();
     x.joint_positions += h * x.joint_rates;
-    x.base_attitude = x.base_attitude * detail::rotation_quaternion(Vector3<Scalar>(h * x.base_velocity.template head<3>()));
-    return ok;
+    x.base_attitude = x.base_attitude * rotation_quaternion(Vector3<Scalar>(h * x.base_velocity.template head<3>()));
   }
 
   /// One step with the forces recomputed at every RK4 stage (continuous-time control):
@@ -94,8 +104,8 @@ class FloatingBasePlant {
     update(model, x);
     r.base_velocity = x.base_velocity;
     r.joint_rates = x.joint_rates;
-    return forward_dynamics(model, kin_, dyn_, forces.base, forces.joints, forces.base_wrench, forces.link_wrenches,
-                            r.base_acceleration, r.joint_accelerations);
+    return forward_dynamics(model, kin_, dyn_, forces.frames, forces.base, forces.joints, forces.base_wrench,
+                            forces.link_wrenches, r.base_acceleration, r.joint_accelerations);
   }
 
   /// Kinematics of x (poses, inertias, twists) into kinematics(): read the end-effector, the

@@ -45,17 +45,6 @@ struct FloatingBaseRate {
       : joint_rates(VectorN<Scalar, N>::Zero(n)), joint_accelerations(VectorN<Scalar, N>::Zero(n)) {}
 };
 
-namespace detail {
-/// The unit quaternion of the rotation vector phi (angle |phi| about phi / |phi|).
-template <class Scalar>
-Eigen::Quaternion<Scalar> rotation_quaternion(const Vector3<Scalar>& phi) noexcept {
-  using std::sqrt;
-  const Scalar angle = sqrt(phi.squaredNorm());
-  if (!(angle > Scalar(0))) return Eigen::Quaternion<Scalar>::Identity();
-  return Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(angle, phi / angle));
-}
-}  // namespace detail
-
 /// One classical RK4 step x(t) -> x(t + h) of x' = f(x, t), with f given by
 /// rate(const FloatingBaseState&, Scalar t, FloatingBaseRate&). Each stage moves the attitude
 /// quaternion along q' = q (0, omega0) / 2 and renormalizes it, so R0 stays a rotation to
@@ -75,22 +64,35 @@ class RungeKutta4 {
   RungeKutta4() {}
   explicit RungeKutta4(int n) : stage_(n), k_(n), sum_(n) {}
 
+  /// The classical RK4 tableau: stage k (0..3) is evaluated at t + stage_time(k) h, at x moved
+  /// by stage_time(k) h along the previous stage's rate; the step moves x by
+  /// h / 6 * sum(stage_weight(k) k_k).
+  static constexpr int stages = 4;
+  static Scalar stage_time(int k) noexcept { return k == 0 ? Scalar(0) : k == 3 ? Scalar(1) : Scalar(1) / Scalar(2); }
+  static Scalar stage_weight(int k) noexcept { return k == 0 || k == 3 ? Scalar(1) : Scalar(2); }
+  static Scalar weight_sum() noexcept { return Scalar(6); }
+
   template <class RateFunction>
   void step(State& x, Scalar t, Scalar h, RateFunction&& rate) noexcept {
     eigen_assert(x.joint_positions.size() == k_.joint_rates.size() && x.joint_rates.size() == k_.joint_rates.size());
     x.base_attitude.normalize();
-    const Scalar half = h / Scalar(2);
     rate(x, t, k_);
-    attitude_rate(x, k_, dq_);
-    scale(sum_, k_, Scalar(1));
+    dq_ = attitude_rate(x.base_attitude, k_.base_velocity);
+    scale(sum_, k_, stage_weight(0));
     dq_sum_ = dq_;
-    advance(x, k_, dq_, half, stage_);
-    stage(stage_, t + half, Scalar(2), rate);
-    advance(x, k_, dq_, half, stage_);
-    stage(stage_, t + half, Scalar(2), rate);
-    advance(x, k_, dq_, h, stage_);
-    stage(stage_, t + h, Scalar(1), rate);
-    advance(x, sum_, dq_sum_, h / Scalar(6), x);
+    for (int k = 1; k < stages; ++k) {
+      const Scalar c = stage_time(k) * h;
+      advance(x, k_, dq_, c, stage_);
+      stage(stage_, t + c, stage_weight(k), rate);
+    }
+    advance(x, sum_, dq_sum_, h / weight_sum(), x);
+  }
+
+  /// q' = q (0, omega0) / 2 as quaternion coefficients [x, y, z, w], omega0 (the first three
+  /// entries of the base velocity) in the base frame.
+  static Eigen::Matrix<Scalar, 4, 1> attitude_rate(const Eigen::Quaternion<Scalar>& q, const Vector6<Scalar>& base_velocity) noexcept {
+    const Eigen::Quaternion<Scalar> w(Scalar(0), base_velocity(0), base_velocity(1), base_velocity(2));
+    return (q * w).coeffs() / Scalar(2);
   }
 
  private:
@@ -100,7 +102,7 @@ class RungeKutta4 {
   template <class RateFunction>
   void stage(const State& s, Scalar t, Scalar weight, RateFunction& rate) noexcept {
     rate(s, t, k_);
-    attitude_rate(s, k_, dq_);
+    dq_ = attitude_rate(s.base_attitude, k_.base_velocity);
     sum_.base_velocity += weight * k_.base_velocity;
     sum_.joint_rates += weight * k_.joint_rates;
     sum_.base_acceleration += weight * k_.base_acceleration;
@@ -112,11 +114,6 @@ class RungeKutta4 {
     sum.joint_rates = c * k.joint_rates;
     sum.base_acceleration = c * k.base_acceleration;
     sum.joint_accelerations = c * k.joint_accelerations;
-  }
-  /// q' = q (0, omega0) / 2, omega0 in the base frame.
-  static void attitude_rate(const State& s, const Rate& r, Coefficients& dq) noexcept {
-    const Eigen::Quaternion<Scalar> w(Scalar(0), r.base_velocity(0), r.base_velocity(1), r.base_velocity(2));
-    dq = (s.base_attitude * w).coeffs() / Scalar(2);
   }
   /// y = x + h (r, dq), attitude renormalized; y may be x.
   static void advance(const State& x, const Rate& r, const Coefficients& dq, Scalar h, State& y) noexcept {

@@ -5,8 +5,7 @@
 
 #include "spart/dynamics/forward_dynamics_derivatives.hpp"
 #include "spart/simulation/floating_base_plant.hpp"
-
-#include <cmath>
+#include "spart/so3.hpp"
 
 namespace spart {
 
@@ -19,49 +18,6 @@ enum class StepIntegrator : unsigned char {
   rk4,                  ///< FloatingBasePlant::step: classical RK4, the attitude quaternion renormalized per stage
   semi_implicit_euler,  ///< FloatingBasePlant::step_semi_implicit_euler: u first, then the configuration with the new u
 };
-
-namespace detail {
-/// The 4x4 matrices of q * p = L(q) p = R(p) q on Eigen's coefficient order [x, y, z, w].
-template <class Scalar>
-Eigen::Matrix<Scalar, 4, 4> quaternion_left(const Eigen::Quaternion<Scalar>& q) noexcept {
-  Eigen::Matrix<Scalar, 4, 4> L;
-  L.template topLeftCorner<3, 3>() = Matrix3<Scalar>::Identity() * q.w() + skew(q.vec());
-  L.template topRightCorner<3, 1>() = q.vec();
-  L.template bottomLeftCorner<1, 3>() = -q.vec().transpose();
-  L(3, 3) = q.w();
-  return L;
-}
-template <class Scalar>
-Eigen::Matrix<Scalar, 4, 4> quaternion_right(const Eigen::Quaternion<Scalar>& p) noexcept {
-  Eigen::Matrix<Scalar, 4, 4> R;
-  R.template topLeftCorner<3, 3>() = Matrix3<Scalar>::Identity() * p.w() - skew(p.vec());
-  R.template topRightCorner<3, 1>() = p.vec();
-  R.template bottomLeftCorner<1, 3>() = -p.vec().transpose();
-  R(3, 3) = p.w();
-  return R;
-}
-
-/// The right Jacobian of SO(3)'s exponential: exp([(phi + d) x]) = exp([phi x]) exp([(J_r(phi) d) x])
-/// to first order. Series below |phi| = 1e-2 (the closed form's cancellation would cost digits).
-template <class Scalar>
-Matrix3<Scalar> so3_right_jacobian(const Vector3<Scalar>& phi) noexcept {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const Scalar a2 = phi.squaredNorm(), a = sqrt(a2);
-  Scalar c1, c2;  // (1 - cos a) / a^2 and (a - sin a) / a^3
-  if (a < Scalar(1e-2)) {
-    c1 = Scalar(0.5) - a2 / Scalar(24) + a2 * a2 / Scalar(720);
-    c2 = Scalar(1) / Scalar(6) - a2 / Scalar(120) + a2 * a2 / Scalar(5040);
-  } else {
-    const Scalar s = sin(a / Scalar(2));
-    c1 = Scalar(2) * s * s / a2;
-    c2 = (a - sin(a)) / (a2 * a);
-  }
-  const Matrix3<Scalar> K = skew(phi);
-  return Matrix3<Scalar>::Identity() - c1 * K + c2 * K * K;
-}
-}  // namespace detail
 
 /// Workspace of linearize_step: the kinematics and dynamics of the stages, the derivatives
 /// workspace, and the Jacobians of each stage's state and rate with respect to [x tangent; tau]
@@ -120,7 +76,7 @@ namespace detail {
 /// The stage's configuration tangent from its quaternion's Jacobian: dtheta = 2 vec(q* dq).
 template <class Scalar, int N, int NB>
 void stage_tangent(const Eigen::Quaternion<Scalar>& q, StepLinearizationData<Scalar, N, NB>& w, int n) noexcept {
-  const Eigen::Matrix<Scalar, 4, 4> L = quaternion_left(q.conjugate());
+  const Eigen::Matrix<Scalar, 4, 4> L = quaternion_left_matrix(q.conjugate());
   w.configuration_s.template topRows<3>().noalias() = Scalar(2) * L.template topRows<3>().lazyProduct(w.quaternion_s);
   w.configuration_s.template middleRows<3>(3) = w.position_s;
   w.configuration_s.bottomRows(n) = w.joints_s;
@@ -133,7 +89,7 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
                 const GeneralizedForces<Scalar, N, NB>& forces, StepLinearizationData<Scalar, N, NB>& w) noexcept {
   const int n = model.num_coordinates();
   update_kinematics(model, w.kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
-  const bool ok = forward_dynamics_derivatives(model, w.kin, w.dyn, w.derivatives, forces.base, forces.joints, forces.base_wrench,
+  const bool ok = forward_dynamics_derivatives(model, w.kin, w.dyn, w.derivatives, forces.frames, forces.base, forces.joints, forces.base_wrench,
                                                forces.link_wrenches, w.dudot_dq, w.dudot_du, w.dudot_dtau);
   w.rate.base_velocity = s.base_velocity;
   w.rate.joint_rates = s.joint_rates;
@@ -151,9 +107,9 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
   }
   w.acceleration_k.rightCols(6 + n) += w.dudot_dtau;
   const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
-  w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right(omega)).lazyProduct(w.quaternion_s);
+  w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right_matrix(omega)).lazyProduct(w.quaternion_s);
   w.attitude_rate_k.noalias() +=
-      (Scalar(0.5) * quaternion_left(s.base_attitude).template leftCols<3>()).lazyProduct(w.velocity_s.template topRows<3>());
+      (Scalar(0.5) * quaternion_left_matrix(s.base_attitude).template leftCols<3>()).lazyProduct(w.velocity_s.template topRows<3>());
   return ok;
 }
 
@@ -176,11 +132,13 @@ void advance_jacobian(const Eigen::Quaternion<Scalar>& p, Scalar h, const DQ& at
 /// The discrete-time linearization of one plant step of length h with the forces held over it:
 /// x_next, A = dx_next/dx ((12 + 2n) square) and B = dx_next/dtau ((12 + 2n) x (6 + n), tau =
 /// [tau0; taum]), the state's tangent [dtheta; dr0; dqm; du0; dum] at both ends (R0 <- R0
-/// exp([dtheta x]), dtheta in the base frame; docs/dynamics.md, "Derivatives"). The external
-/// wrenches are held fixed in the inertial frame. RK4 repeats FloatingBasePlant::step operation
-/// for operation (x_next is the plant's), each stage's Jacobian from the forward-dynamics
-/// derivatives at that stage and the Jacobians of the quaternion's update and renormalization;
-/// semi-implicit Euler is u+ = u + h FD(x), then r0, qm and R0 <- R0 exp([h w0+ x]) with u+.
+/// exp([dtheta x]), dtheta in the base frame; docs/dynamics.md, "Derivatives"). The forces are
+/// held in their frames (forces.frames): fixed in the inertial frame, or in their bodies and
+/// turning with them through the step; B's base-force columns are those of tau0 as given.
+/// RK4 repeats FloatingBasePlant::step operation for operation (x_next is the plant's), each
+/// stage's Jacobian from the forward-dynamics derivatives at that stage and the Jacobians of
+/// the quaternion's update and renormalization; semi-implicit Euler is
+/// FloatingBasePlant::semi_implicit_euler_update on one forward dynamics.
 /// Four (RK4) or one (Euler) forward_dynamics_derivatives per call, O(n^3) for the products.
 /// Returns false when forward dynamics fails at any stage (outputs then unreliable). Dynamic
 /// outputs are resized if needed.
@@ -198,7 +156,7 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
   const Eigen::Quaternion<Scalar> q0 = x_next.base_attitude;
   // the start state's Jacobian: identity in the tangent, the quaternion as q0 (dtheta, 0) / 2
   w.quaternion_x.setZero();
-  w.quaternion_x.template leftCols<3>() = Scalar(0.5) * detail::quaternion_left(q0).template leftCols<3>();
+  w.quaternion_x.template leftCols<3>() = Scalar(0.5) * quaternion_left_matrix(q0).template leftCols<3>();
   w.position_x.setZero();
   w.position_x.template middleCols<3>(3).setIdentity();
   w.joints_x.setZero();
@@ -213,12 +171,8 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
     w.velocity_s = w.velocity_x;
     ok = detail::stage_rate(model, x_next, forces, w);
     // u+ = u + h udot; then qm+, r0+ with u+; R0+ = R0 exp([h w+ x])
-    x_next.base_velocity += h * w.rate.base_acceleration;
-    x_next.joint_rates += h * w.rate.joint_accelerations;
-    x_next.base_position += h * x_next.base_velocity.template tail<3>();
-    x_next.joint_positions += h * x_next.joint_rates;
+    FloatingBasePlant<Scalar, N, NB>::semi_implicit_euler_update(x_next, w.rate, h);
     const Vector3<Scalar> phi = h * x_next.base_velocity.template head<3>();
-    x_next.base_attitude = q0 * detail::rotation_quaternion(phi);
     w.velocity_s = w.velocity_x + h * w.acceleration_k;
     A.bottomRows(nu) = w.velocity_s.leftCols(nx);
     B.bottomRows(nu) = w.velocity_s.rightCols(nu);
@@ -229,8 +183,8 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
     B.middleRows(3, 3).noalias() += h * w.velocity_s.template middleRows<3>(3).rightCols(nu);
     B.middleRows(6, n).noalias() += h * w.velocity_s.bottomRows(n).rightCols(nu);
     // dtheta+ = exp(-[phi x]) dtheta + J_r(phi) h dw+
-    const Matrix3<Scalar> turn_back = detail::rotation_quaternion(phi).toRotationMatrix().transpose();
-    const Matrix3<Scalar> Jr = detail::so3_right_jacobian(phi) * h;
+    const Matrix3<Scalar> turn_back = rotation_quaternion(phi).toRotationMatrix().transpose();
+    const Matrix3<Scalar> Jr = so3_right_jacobian(phi) * h;
     A.template topRows<3>().noalias() = Jr.lazyProduct(w.velocity_s.template topRows<3>().leftCols(nx));
     A.template topLeftCorner<3, 3>() += turn_back;
     B.template topRows<3>().noalias() = Jr.lazyProduct(w.velocity_s.template topRows<3>().rightCols(nu));
@@ -240,9 +194,9 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
   w.attitude_rate_sum.setZero();
   w.velocity_sum.setZero();
   w.acceleration_sum.setZero();
+  using Integrator = RungeKutta4<Scalar, N>;
   int stage = 0;
   Eigen::Matrix<Scalar, 4, 1> previous_attitude_rate = Eigen::Matrix<Scalar, 4, 1>::Zero(), attitude_sum = previous_attitude_rate;
-  const Scalar advance_by[4] = {Scalar(0), h / Scalar(2), h / Scalar(2), h}, weight[4] = {Scalar(1), Scalar(2), Scalar(2), Scalar(1)};
   w.rk4.step(x_next, Scalar(0), h, [&](const FloatingBaseState<Scalar, N>& s, Scalar, FloatingBaseRate<Scalar, N>& r) {
     if (stage == 0) {
       w.quaternion_s = w.quaternion_x;
@@ -250,24 +204,26 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
       w.joints_s = w.joints_x;
       w.velocity_s = w.velocity_x;
     } else {
+      const Scalar c = Integrator::stage_time(stage) * h;
       Eigen::Quaternion<Scalar> p;
-      p.coeffs() = q0.coeffs() + advance_by[stage] * previous_attitude_rate;
+      p.coeffs() = q0.coeffs() + c * previous_attitude_rate;
       // the previous stage's rate Jacobians: velocity part = that stage's state (kept in velocity_sum's last term)
-      detail::advance_jacobian(p, advance_by[stage], w.attitude_rate_k, w.velocity_s, w.acceleration_k, w, n);
+      detail::advance_jacobian(p, c, w.attitude_rate_k, w.velocity_s, w.acceleration_k, w, n);
     }
     ok = detail::stage_rate(model, s, forces, w) && ok;
     r = w.rate;
-    const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
-    previous_attitude_rate = (s.base_attitude * omega).coeffs() / Scalar(2);
-    attitude_sum += weight[stage] * previous_attitude_rate;
-    w.attitude_rate_sum += weight[stage] * w.attitude_rate_k;
-    w.velocity_sum += weight[stage] * w.velocity_s;
-    w.acceleration_sum += weight[stage] * w.acceleration_k;
+    previous_attitude_rate = Integrator::attitude_rate(s.base_attitude, s.base_velocity);
+    const Scalar weight = Integrator::stage_weight(stage);
+    attitude_sum += weight * previous_attitude_rate;
+    w.attitude_rate_sum += weight * w.attitude_rate_k;
+    w.velocity_sum += weight * w.velocity_s;
+    w.acceleration_sum += weight * w.acceleration_k;
     ++stage;
   });
+  const Scalar c = h / Integrator::weight_sum();
   Eigen::Quaternion<Scalar> p;
-  p.coeffs() = q0.coeffs() + (h / Scalar(6)) * attitude_sum;
-  detail::advance_jacobian(p, h / Scalar(6), w.attitude_rate_sum, w.velocity_sum, w.acceleration_sum, w, n);
+  p.coeffs() = q0.coeffs() + c * attitude_sum;
+  detail::advance_jacobian(p, c, w.attitude_rate_sum, w.velocity_sum, w.acceleration_sum, w, n);
   detail::stage_tangent(x_next.base_attitude, w, n);
   A.topRows(6 + n) = w.configuration_s.leftCols(nx);
   B.topRows(6 + n) = w.configuration_s.rightCols(nu);
