@@ -2,7 +2,8 @@
 //   spart info MODEL [--json]                       bodies, joints, masses, limits, coordinates
 //   spart eval MODEL --state STATE.json [--what ..]  SPART's quantities at one state, as JSON
 //   spart linearize MODEL --state STATE.json --dt H [--integrator rk4|semi-implicit-euler]
-//                   [--floating-base]                 x_next, A, B of one step
+//                   [--floating-base] [--thrust-frame inertial|body] [--wrench-frame inertial|body]
+//                                                     x_next, A, B of one step
 //   spart codegen MODEL --name NAME -o FILE.hpp      a header that builds the fixed-size model
 //   spart bench [--model FILE] [--filter RE] [--json|--csv]  timings (docs/performance.md)
 // MODEL is a URDF file (.urdf, docs/urdf.md) or a SPART robot struct as JSON (the layout of
@@ -244,14 +245,15 @@ int eval(const std::string& model_path, const spart::io::UrdfOptions& options, c
 }
 
 int linearize(const std::string& model_path, const spart::io::UrdfOptions& options, const std::string& state_path, double h,
-              const std::string& integrator, bool floating_base) {
+              const std::string& integrator, bool floating_base, const spart::ForceFrames& frames) {
   spart::io::NamedModel named;
   if (!load_model(model_path, options, named)) return kBadInput;
   spart::io::Inputs inputs;
   if (!read_state(state_path, named.model, inputs)) return kBadInput;
   const bool euler = integrator != "rk4";  // semi-implicit-euler, or euler, its older name (CLI11 checked the set)
   auto out = spart::io::linearize_to_json(named.model, inputs, h,
-                                          euler ? spart::StepIntegrator::semi_implicit_euler : spart::StepIntegrator::rk4);
+                                          euler ? spart::StepIntegrator::semi_implicit_euler : spart::StepIntegrator::rk4,
+                                          frames);
   if (!out.ok()) {
     std::fprintf(stderr, "spart: %s: %s\n", state_path.c_str(), out.error.c_str());
     return kBadInput;
@@ -353,6 +355,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   linearize_cmd->add_flag("--floating-base", floating_base,
                           "a free-floating base: B has the joint-torque columns only (the base force is not an input)");
+  std::string thrust_frame = "inertial", wrench_frame = "inertial";
+  linearize_cmd->add_option("--thrust-frame", thrust_frame,
+                            "where tau0's force is fixed: inertial, or body (the base frame: thrusters turn with the base)")
+      ->check(CLI::IsMember({"inertial", "body"}))
+      ->capture_default_str();
+  linearize_cmd->add_option("--wrench-frame", wrench_frame,
+                            "where wF0, wFm are fixed: inertial, or body (each in its body's frame, turning with it)")
+      ->check(CLI::IsMember({"inertial", "body"}))
+      ->capture_default_str();
   mass_property_flags(linearize_cmd, urdf.strict_mass_properties);
   linearize_cmd->add_flag("-q,--quiet", quiet, "do not print warnings about the model");
 
@@ -397,7 +408,11 @@ int main(int argc, char** argv) {
   try {
     if (info_cmd->parsed()) return info(model, urdf, json);
     if (codegen_cmd->parsed()) return codegen(model, urdf, name, output);
-    if (linearize_cmd->parsed()) return linearize(model, urdf, state, dt, integrator, floating_base);
+    if (linearize_cmd->parsed()) {
+      const auto frame = [](const std::string& f) { return f == "body" ? spart::ForceFrame::body : spart::ForceFrame::inertial; };
+      return linearize(model, urdf, state, dt, integrator, floating_base,
+                       spart::ForceFrames{frame(thrust_frame), frame(wrench_frame)});
+    }
 #ifdef SPART_HAVE_BENCH
     if (bench_cmd->parsed()) {
       if (json && bench_csv) {

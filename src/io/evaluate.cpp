@@ -178,7 +178,8 @@ Loaded<nlohmann::json> outputs_to_json(const Outputs& outputs, const std::vector
   return result;
 }
 
-Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& s, double h, StepIntegrator integrator) {
+Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& s, double h, StepIntegrator integrator,
+                                         ForceFrames frames) {
   const int n = model.num_coordinates();
   FloatingBaseState<double, Dynamic> x(n), x_next(n);
   x.base_attitude = Eigen::Quaterniond(s.R0);
@@ -191,6 +192,7 @@ Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& s, 
   forces.joints = s.taum;
   forces.base_wrench = s.wF0;
   forces.link_wrenches = s.wFm;
+  forces.frames = frames;
   StepLinearizationData<double, Dynamic, Dynamic> work(model);
   Eigen::MatrixXd A, B;
   Loaded<nlohmann::json> result;

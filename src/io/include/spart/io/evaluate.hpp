@@ -184,8 +184,10 @@ Outputs evaluate(const ModelXd& model, const Inputs& inputs);
 /// One plant step of the state (forces tau0, taum and wrenches wF0, wFm held over it; the
 /// accelerations are not used) and its linearization (linearize_step), as JSON: "x_next", the
 /// state after the step in the state file's layout (R0, r0, qm, u0, um), and "A", "B" as lists
-/// of rows. `error` says what failed (forward dynamics at a stage), empty otherwise.
-Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& inputs, double h, StepIntegrator integrator);
+/// of rows. `frames` says where tau0's force and the wrenches are fixed (inertial, or in their
+/// bodies). `error` says what failed (forward dynamics at a stage), empty otherwise.
+Loaded<nlohmann::json> linearize_to_json(const ModelXd& model, const Inputs& inputs, double h, StepIntegrator integrator,
+                                         ForceFrames frames = {});
 
 /// The SPART output keys `spart eval` reports, in order (those of the reference files).
 const std::vector<std::string>& output_keys();
