@@ -117,7 +117,9 @@ Design design(const Options& o) {
   hold.joint_positions = o.hold_joints;
   FullA A1, A = FullA::Identity();
   FullB B1, B = FullB::Zero();
-  if (!linearize_step(arm.model, work, hold, 1.0 / o.plant_rate, Forces{}, StepIntegrator::rk4, next, A1, B1)) {
+  Forces thrust;  // none at the hold; the thrusters' force is fixed in the base, as the plant applies it
+  thrust.frames.base_force = ForceFrame::body;
+  if (!linearize_step(arm.model, work, hold, 1.0 / o.plant_rate, thrust, StepIntegrator::rk4, next, A1, B1)) {
     d.error = "the plant step could not be linearized at the hold configuration";
     return d;
   }
@@ -186,6 +188,7 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
   const ArmModel& model = arm.model;
   FloatingBasePlant<double, 4> plant(model);
   Forces forces;
+  forces.frames.base_force = ForceFrame::body;  // the thrusters turn with the base; the push stays inertial
   State x;
   x.joint_positions = o.hold_joints;
   plant.update(model, x);
@@ -241,8 +244,9 @@ Summary run(const Options& o, Method method, const std::function<void(const Samp
         reacted = computed_torque.base_reaction(model, kin, dyn, base_acceleration, x.joint_positions, o.hold_joints,
                                                 Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), Vector6<double>::Zero(),
                                                 Matrix6N<double, 4>::Zero());
-        const Vector6<double>& tau0 = computed_torque.base_force();
-        input << tau0(2), tau0(3), tau0(4), computed_torque.torques();  // the table's actuators only
+        const Vector6<double>& tau0 = computed_torque.base_force();  // force in inertial axes
+        const Eigen::Vector3d thrust = x.base_rotation().transpose() * tau0.tail<3>();  // in the base's
+        input << tau0(2), thrust(0), thrust(1), computed_torque.torques();  // the table's actuators only
       }
       ++sum.control_steps;
       if (!reacted || !input.allFinite()) {

@@ -37,7 +37,7 @@ struct Options {
   double pulse_time = 0.02;           ///< s
   /// The actuators' limits, the same for both controllers: commands beyond them are clipped
   /// (each thruster axis, the wheel and each joint on its own).
-  double max_force = 1.0;         ///< N, thruster force along inertial x and along y
+  double max_force = 1.0;         ///< N, thruster force along the base's x and along its y (fixed in the base)
   double max_wheel = 1.0;         ///< N m, reaction-wheel torque
   double max_joint_torque = 5.0;  ///< N m
   /// LQR weights by Bryson's rule: Q and R diagonal, each 1 / (acceptable value)^2; the inputs'

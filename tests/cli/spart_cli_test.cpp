@@ -214,27 +214,35 @@ TEST(SpartLinearize, OneStepAndItsLinearization) {
 
 TEST(SpartLinearize, ThrustAndWrenchesFixedInTheirBodies) {
   // The base turned 90 deg about z: a thrust of 0.2 N along the base's x is 0.2 N along inertial
-  // y. --thrust-frame body on the first state steps as the inertial thrust on the second, and
-  // B's thrust columns are the inertial ones times R0 (the same step: round-off only).
+  // y. Semi-implicit Euler evaluates the forces once, at the start, so --thrust-frame body on the
+  // first state steps exactly as the inertial thrust on the second, and B's thrust columns are
+  // the inertial ones times R0 (round-off only). RK4 evaluates them along the step, where the
+  // body-fixed thrust turns with the spinning base: its step differs.
   const std::string model = reference_file("SC_3DoF");
   const std::string turned = R"("R0": [[0, -1, 0], [1, 0, 0], [0, 0, 1]], "qm": [0.1, -0.4, 0.3], "um": [0.2, -0.1, 0.3],
       "u0": [0.1, 0, 0.2, 0, 0.1, 0], "taum": [0.5, -0.2, 0.1], )";
   const std::string body = write_temp("lin_body.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0.2, 0, 0]})");
   const std::string inertial = write_temp("lin_inertial.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0, 0.2, 0]})");
-  const ProgramRun b = spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --thrust-frame body");
-  const ProgramRun i = spart("linearize '" + model + "' --state '" + inertial + "' --dt 0.05 --thrust-frame inertial");
-  ASSERT_EQ(b.status, 0) << b.err;
-  ASSERT_EQ(i.status, 0) << i.err;
-  const nlohmann::json jb = nlohmann::json::parse(b.out), ji = nlohmann::json::parse(i.out);
+  const auto run = [&](const std::string& state, const std::string& options) {
+    const ProgramRun r = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 " + options);
+    EXPECT_EQ(r.status, 0) << options << "\n" << r.err;
+    return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  };
+  const nlohmann::json jb = run(body, "--integrator euler --thrust-frame body");
+  const nlohmann::json ji = run(inertial, "--integrator euler --thrust-frame inertial");
+  ASSERT_TRUE(jb.contains("B") && ji.contains("B"));
   for (const char* key : {"u0", "um", "r0", "qm"})
     EXPECT_LT((matrix(jb["x_next"][key]) - matrix(ji["x_next"][key])).cwiseAbs().maxCoeff(), 1e-14) << key;
   Eigen::Matrix3d R0;
   R0 << 0, -1, 0, 1, 0, 0, 0, 0, 1;
-  const Eigen::MatrixXd Bb = matrix(jb["B"]), Bi = matrix(ji["B"]);
-  EXPECT_LT((Bb.middleCols(3, 3) - Bi.middleCols(3, 3) * R0).cwiseAbs().maxCoeff(), 1e-14);
-  EXPECT_GT((Bb.middleCols(3, 3) - Bi.middleCols(3, 3)).cwiseAbs().maxCoeff(), 1e-3);  // the frame matters
+  const Eigen::MatrixXd Bb = matrix(jb["B"]).middleCols(3, 3), Bi = matrix(ji["B"]).middleCols(3, 3);
+  EXPECT_LT((Bb - Bi * R0).cwiseAbs().maxCoeff(), 1e-14 * Bi.cwiseAbs().maxCoeff());
+  EXPECT_GT((Bb - Bi).cwiseAbs().maxCoeff(), 0.1 * Bi.cwiseAbs().maxCoeff());  // the frame matters
+  const nlohmann::json rk4_body = run(body, "--thrust-frame body"), rk4_inertial = run(inertial, "");
+  ASSERT_TRUE(rk4_body.contains("x_next") && rk4_inertial.contains("x_next"));
+  EXPECT_GT((matrix(rk4_body["x_next"]["u0"]) - matrix(rk4_inertial["x_next"]["u0"])).cwiseAbs().maxCoeff(), 1e-9);
   // the default is inertial; a frame that is neither is refused
-  EXPECT_EQ(spart("linearize '" + model + "' --state '" + inertial + "' --dt 0.05").out, i.out);
+  EXPECT_EQ(run(inertial, "--thrust-frame inertial --wrench-frame inertial"), rk4_inertial);
   EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --thrust-frame base").status, 2);
   EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --wrench-frame link").status, 2);
   EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --wrench-frame body").status, 0);
