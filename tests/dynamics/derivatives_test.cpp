@@ -332,7 +332,7 @@ TEST(ForwardDynamicsDerivatives, CoordinatesOutOfBodyOrder) {
     for (int i = 1; i <= backward.num_links(); ++i)
       if (forward.body(i).coordinate >= 0) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
     backward.record_shapes();
-    ASSERT_TRUE(validate(backward).ok());
+    ASSERT_TRUE(validate(backward, ValidationOptions{true}).ok());  // the strict check, as random_tree builds
     const State s = random_state(rng, nq, forward.num_links());
     State s_backward = s;
     s_backward.qm = s.qm.reverse();

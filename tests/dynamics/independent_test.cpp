@@ -112,7 +112,7 @@ TEST(DynamicsRoutes, InertiaOnEveryCoordinateLayout) {
   ModelXd backward = forward;
   const int nq = forward.num_coordinates();
   for (int i = 1; i <= backward.num_links(); ++i) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
-  ASSERT_TRUE(validate(backward).ok());
+  ASSERT_TRUE(validate(backward, ValidationOptions{true}).ok());  // the strict check, as random_tree builds
   EXPECT_EQ(detail::coordinate_layout(backward), CoordinateLayout::tree);
   State s = random_state(rng, nq, forward.num_links());
   State s_backward = s;

@@ -102,7 +102,7 @@ TEST(InverseInertia, CoordinatesOutOfBodyOrder) {
     ModelXd backward = forward;
     const int nq = forward.num_coordinates();
     for (int i = 1; i <= backward.num_links(); ++i) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
-    ASSERT_TRUE(validate(backward).ok());
+    ASSERT_TRUE(validate(backward, ValidationOptions{true}).ok());  // the strict check, as random_tree builds
     const State s = random_state(rng, nq, forward.num_links());
     State s_backward = s;
     s_backward.qm = s.qm.reverse();

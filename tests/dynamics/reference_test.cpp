@@ -7,7 +7,7 @@
 namespace spart::test {
 namespace {
 
-// SPART is self-consistent to ~1e-13 in these files (its own checks); the issue asks for 1e-9.
+// SPART is self-consistent to ~1e-13 in these files (its own checks); the tolerance is 1e-9.
 // H and C come here from other recursions than SPART's (same equations, other order of
 // operations). Measured worst case over all files and states: 2.5e-14 relative (forward
 // dynamics; cond(H) is 2.7e4 on kuka_iiwa's states). At 1e-15 the test fails, so it can.
