@@ -19,8 +19,6 @@ Eigen::MatrixXd inverse_of_H(const ModelXd& model, const Data& kin, bool* ok = n
   return Hinv;
 }
 
-double max_abs(const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); }
-
 // H^-1 H - 1 and H^-1 against Cholesky's inverse: each route rounds through a solve, so the
 // error grows as cond(H) eps; cond(H) reaches 2.8e4 on kuka_iiwa (a 150 kg base against ~1 kg
 // links on the random trees gives up to ~1e4). Measured worst (-O1 and -O3): 4.1e-14 (H^-1 H - 1,
@@ -104,7 +102,7 @@ TEST(InverseInertia, CoordinatesOutOfBodyOrder) {
     ModelXd backward = forward;
     const int nq = forward.num_coordinates();
     for (int i = 1; i <= backward.num_links(); ++i) backward.edit_body(i).coordinate = nq - 1 - forward.body(i).coordinate;
-    ASSERT_TRUE(validate(backward).ok());
+    ASSERT_TRUE(validate(backward, ValidationOptions{true}).ok());  // the strict check, as random_tree builds
     const State s = random_state(rng, nq, forward.num_links());
     State s_backward = s;
     s_backward.qm = s.qm.reverse();
