@@ -11,12 +11,12 @@
 namespace spart {
 
 /// The unit quaternion of the rotation vector phi: the turn by |phi| about phi / |phi|,
-/// exp([phi x]). The identity for phi = 0.
+/// exp([phi x]). The identity for phi = 0; a non-finite phi gives NaN coefficients.
 template <class Scalar>
 Eigen::Quaternion<Scalar> rotation_quaternion(const Vector3<Scalar>& phi) noexcept {
   using std::sqrt;
   const Scalar angle = sqrt(phi.squaredNorm());
-  if (!(angle > Scalar(0))) return Eigen::Quaternion<Scalar>::Identity();
+  if (angle == Scalar(0)) return Eigen::Quaternion<Scalar>::Identity();
   return Eigen::Quaternion<Scalar>(Eigen::AngleAxis<Scalar>(angle, phi / angle));
 }
 

@@ -15,6 +15,7 @@
 #include "spart/dynamics/convective_inertia.hpp"
 #include "spart/dynamics/derivatives_data.hpp"
 #include "spart/dynamics/dynamics_data.hpp"
+#include "spart/dynamics/force_frames.hpp"
 #include "spart/dynamics/forward_dynamics.hpp"
 #include "spart/dynamics/forward_dynamics_derivatives.hpp"
 #include "spart/dynamics/generalized_inertia.hpp"

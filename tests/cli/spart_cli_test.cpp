@@ -214,21 +214,23 @@ TEST(SpartLinearize, OneStepAndItsLinearization) {
 
 TEST(SpartLinearize, ThrustAndWrenchesFixedInTheirBodies) {
   // The base turned 90 deg about z: a thrust of 0.2 N along the base's x is 0.2 N along inertial
-  // y. Semi-implicit Euler evaluates the forces once, at the start, so --thrust-frame body on the
-  // first state steps exactly as the inertial thrust on the second, and B's thrust columns are
-  // the inertial ones times R0 (round-off only). RK4 evaluates them along the step, where the
-  // body-fixed thrust turns with the spinning base: its step differs.
+  // y, and the base wrench likewise. Semi-implicit Euler evaluates the forces once, at the
+  // start, so the body frames on the first state step exactly as the inertial forces on the
+  // second, and B's thrust columns are the inertial ones times R0 (round-off only). RK4
+  // evaluates them along the step, where the body-fixed thrust turns with the spinning base.
   const std::string model = reference_file("SC_3DoF");
   const std::string turned = R"("R0": [[0, -1, 0], [1, 0, 0], [0, 0, 1]], "qm": [0.1, -0.4, 0.3], "um": [0.2, -0.1, 0.3],
       "u0": [0.1, 0, 0.2, 0, 0.1, 0], "taum": [0.5, -0.2, 0.1], )";
-  const std::string body = write_temp("lin_body.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0.2, 0, 0]})");
-  const std::string inertial = write_temp("lin_inertial.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0, 0.2, 0]})");
+  const std::string body =
+      write_temp("lin_body.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0.2, 0, 0], "wF0": [0, 0.05, 0, 0.3, 0, 0]})");
+  const std::string inertial =
+      write_temp("lin_inertial.json", "{" + turned + R"("tau0": [0, 0, 0.1, 0, 0.2, 0], "wF0": [-0.05, 0, 0, 0, 0.3, 0]})");
   const auto run = [&](const std::string& state, const std::string& options) {
     const ProgramRun r = spart("linearize '" + model + "' --state '" + state + "' --dt 0.05 " + options);
     EXPECT_EQ(r.status, 0) << options << "\n" << r.err;
     return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
   };
-  const nlohmann::json jb = run(body, "--integrator euler --thrust-frame body");
+  const nlohmann::json jb = run(body, "--integrator euler --thrust-frame body --wrench-frame body");
   const nlohmann::json ji = run(inertial, "--integrator euler --thrust-frame inertial");
   ASSERT_TRUE(jb.contains("B") && ji.contains("B"));
   for (const char* key : {"u0", "um", "r0", "qm"})
@@ -238,6 +240,9 @@ TEST(SpartLinearize, ThrustAndWrenchesFixedInTheirBodies) {
   const Eigen::MatrixXd Bb = matrix(jb["B"]).middleCols(3, 3), Bi = matrix(ji["B"]).middleCols(3, 3);
   EXPECT_LT((Bb - Bi * R0).cwiseAbs().maxCoeff(), 1e-14 * Bi.cwiseAbs().maxCoeff());
   EXPECT_GT((Bb - Bi).cwiseAbs().maxCoeff(), 0.1 * Bi.cwiseAbs().maxCoeff());  // the frame matters
+  const nlohmann::json thrust_only = run(body, "--integrator euler --thrust-frame body");  // wF0 read as inertial
+  ASSERT_TRUE(thrust_only.contains("x_next"));
+  EXPECT_GT((matrix(thrust_only["x_next"]["u0"]) - matrix(ji["x_next"]["u0"])).cwiseAbs().maxCoeff(), 1e-6);
   const nlohmann::json rk4_body = run(body, "--thrust-frame body"), rk4_inertial = run(inertial, "");
   ASSERT_TRUE(rk4_body.contains("x_next") && rk4_inertial.contains("x_next"));
   EXPECT_GT((matrix(rk4_body["x_next"]["u0"]) - matrix(rk4_inertial["x_next"]["u0"])).cwiseAbs().maxCoeff(), 1e-9);
@@ -245,7 +250,6 @@ TEST(SpartLinearize, ThrustAndWrenchesFixedInTheirBodies) {
   EXPECT_EQ(run(inertial, "--thrust-frame inertial --wrench-frame inertial"), rk4_inertial);
   EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --thrust-frame base").status, 2);
   EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --wrench-frame link").status, 2);
-  EXPECT_EQ(spart("linearize '" + model + "' --state '" + body + "' --dt 0.05 --wrench-frame body").status, 0);
 }
 
 TEST(SpartLinearize, BadInputAndUsage) {

@@ -391,21 +391,29 @@ TEST(ForwardDynamicsDerivatives, FixedSizeEqualsRuntimeSized) {
 // --- Forces fixed in their bodies ------------------------------------------------------------
 constexpr ForceFrames kBodyFixed{ForceFrame::body, ForceFrame::body};
 
+/// The case's forces read as fixed in their bodies, turned by hand into inertial components at
+/// its configuration (R0 for tau0's force and wF0, R_i for link i's wrench).
+State turned_to_inertial(const DynamicsCase& dc) {
+  const Data kin = Motion{dc.model, dc.state}.now();
+  State turned = dc.state;
+  turned.tau0.tail<3>() = kin.R[0] * dc.state.tau0.tail<3>();
+  turned.wF0.head<3>() = kin.R[0] * dc.state.wF0.head<3>();
+  turned.wF0.tail<3>() = kin.R[0] * dc.state.wF0.tail<3>();
+  for (int i = 1; i <= dc.model.num_links(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    turned.wFm.col(i - 1).head<3>() = kin.R[k] * dc.state.wFm.col(i - 1).head<3>();
+    turned.wFm.col(i - 1).tail<3>() = kin.R[k] * dc.state.wFm.col(i - 1).tail<3>();
+  }
+  return turned;
+}
+
 TEST(BodyFixedForces, AreTheInertialOnesTurnedByTheBodies) {
   // forward and inverse dynamics with body-fixed forces against the inertial calls on the
-  // forces turned by hand (R0 for tau0's force and wF0, R_i for link i's wrench): the same
-  // operations after the turn, so equal to round-off of the turn (a few eps of the entries)
+  // forces turned by hand: the same operations after the turn, so equal to round-off of the
+  // turn (a few eps of the entries)
   for (const DynamicsCase& dc : dynamics_cases()) {
     const Data kin = Motion{dc.model, dc.state}.now();
-    State turned = dc.state;
-    turned.tau0.tail<3>() = kin.R[0] * dc.state.tau0.tail<3>();
-    turned.wF0.head<3>() = kin.R[0] * dc.state.wF0.head<3>();
-    turned.wF0.tail<3>() = kin.R[0] * dc.state.wF0.tail<3>();
-    for (int i = 1; i <= dc.model.num_links(); ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      turned.wFm.col(i - 1).head<3>() = kin.R[k] * dc.state.wFm.col(i - 1).head<3>();
-      turned.wFm.col(i - 1).tail<3>() = kin.R[k] * dc.state.wFm.col(i - 1).tail<3>();
-    }
+    const State turned = turned_to_inertial(dc);
     const DynamicsCase inertial{dc.label, dc.model, turned};
     const Eigen::VectorXd u = Motion{dc.model, dc.state}.qdot(), zero = Eigen::VectorXd::Zero(u.size());
     const Eigen::VectorXd udot = udot_at(dc, zero, u, generalized_forces(dc.state), kBodyFixed);
@@ -433,8 +441,11 @@ TEST(BodyFixedForces, DerivativesAgainstAutoDiff) {
     ours << fd.dq, fd.du, fd.dtau;
     const Eigen::MatrixXd J_fd = fd_jacobian_by_autodiff(dc, kBodyFixed);
     EXPECT_LT(max_abs(ours - J_fd) / std::max(1.0, max_abs(J_fd)), kAutoDiffRel) << dc.label;
-    // the rotating forces change the derivatives: the inertial-force ones differ
-    EXPECT_GT(max_abs(fd.dq - fd_derivatives(dc).dq) / std::max(1.0, max_abs(J_fd)), 1e3 * kAutoDiffRel) << dc.label;
+    // the same forces held inertially (turned by hand at this configuration) have the same
+    // accelerations but not the same derivatives: the difference is the turning terms, O(1)
+    const FdDerivatives held = fd_derivatives(DynamicsCase{dc.label, dc.model, turned_to_inertial(dc)});
+    EXPECT_LT(max_abs(fd.udot - held.udot), kSolveRel * std::max(1.0, max_abs(held.udot))) << dc.label;
+    EXPECT_GT(max_abs(fd.dq - held.dq) / std::max(1.0, max_abs(J_fd)), 1e3 * kAutoDiffRel) << dc.label;
   }
 }
 

@@ -58,6 +58,7 @@ TEST(LqrRecovery, DesignPredictsTheControlPeriodOfThePlant) {
     x.joint_rates = eps * dx.tail<4>();
     FloatingBasePlant<double, 4> plant(arm.model);
     GeneralizedForces<double, 4, 4> forces;
+    forces.frames.base_force = ForceFrame::body;  // the thrusters, as the example's plant
     forces.base << 0, 0, eps * tau.head<3>(), 0;
     forces.joints = eps * tau.tail<4>();
     for (int k = 0; k < 10; ++k) EXPECT_TRUE(plant.step(arm.model, x, 1e-3, forces));
@@ -87,6 +88,7 @@ TEST(LqrRecovery, DesignPredictsTheInputsEffect) {
     x.joint_positions = o.hold_joints;
     FloatingBasePlant<double, 4> plant(arm.model);
     GeneralizedForces<double, 4, 4> forces;
+    forces.frames.base_force = ForceFrame::body;
     PlanarInput tau = PlanarInput::Zero();
     tau(input) = eps;
     forces.base << 0, 0, tau.head<3>(), 0;

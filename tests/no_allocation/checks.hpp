@@ -190,14 +190,19 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
   ok = spart::inverse_generalized_inertia(model, kin, dyn, inverse_inertia_work, Hinv) && ok;
   spart::inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, u0dot, umdot, wF0, wFm, dq, du, dudot);
   ok = spart::forward_dynamics_derivatives(model, kin, dyn, derivatives_work, tau0, taum, wF0, wFm, dq, du, Hinv) && ok;
-  // the same with the forces fixed in their bodies (turned into dyn's inertial components)
-  const spart::ForceFrames body_fixed{spart::ForceFrame::body, spart::ForceFrame::body};
-  spart::inverse_dynamics(model, kin, dyn, body_fixed, -u0, umdot, wF0, wFm, tau0, taum);
-  ok = spart::floating_inverse_dynamics(model, kin, dyn, body_fixed, umdot, wF0, wFm, u0dot, taum) && ok;
-  ok = spart::forward_dynamics(model, kin, dyn, body_fixed, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
-  spart::inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, body_fixed, u0dot, umdot, wF0, wFm, dq, du, dudot);
-  ok = spart::forward_dynamics_derivatives(model, kin, dyn, derivatives_work, body_fixed, tau0, taum, wF0, wFm, dq, du, Hinv) &&
-       ok;
+  // the same with the forces fixed in their bodies (turned into dyn's inertial components),
+  // each mixture of frames
+  using spart::ForceFrame;
+  for (const spart::ForceFrames frames : {spart::ForceFrames{ForceFrame::body, ForceFrame::body},
+                                          spart::ForceFrames{ForceFrame::body, ForceFrame::inertial},
+                                          spart::ForceFrames{ForceFrame::inertial, ForceFrame::body}}) {
+    spart::inverse_dynamics(model, kin, dyn, frames, -u0, umdot, wF0, wFm, tau0, taum);
+    ok = spart::floating_inverse_dynamics(model, kin, dyn, frames, umdot, wF0, wFm, u0dot, taum) && ok;
+    ok = spart::forward_dynamics(model, kin, dyn, frames, tau0, taum, wF0, wFm, u0dot, umdot_out) && ok;
+    spart::inverse_dynamics_derivatives(model, kin, dyn, derivatives_work, frames, u0dot, umdot, wF0, wFm, dq, du, dudot);
+    ok = spart::forward_dynamics_derivatives(model, kin, dyn, derivatives_work, frames, tau0, taum, wF0, wFm, dq, du, Hinv) &&
+         ok;
+  }
   // controllers, configured before the guard
   const int nb = model.num_bodies() - 1;
   spart::Vector6<Scalar> twist = spart::Vector6<Scalar>::Constant(Scalar(0.01)), zero6 = spart::Vector6<Scalar>::Zero();
@@ -219,9 +224,11 @@ int run_dynamics(const Model& model, const Vq& qm, const Vq& um, const Vq& umdot
                              x_next, A, B) && ok;
   ok = plant.step(model, x, Scalar(0), Scalar(0.001), forces,
                   [](auto&, auto&, const auto& s, Scalar, auto& f) { f.joints = -s.joint_rates; }) && ok;
-  forces.frames = body_fixed;  // thrust and wrenches that turn with their bodies
+  forces.frames = spart::ForceFrames{ForceFrame::body, ForceFrame::body};  // thrust and wrenches turning with their bodies
   ok = plant.step(model, x, Scalar(0.001), forces) && ok;
-  ok = spart::linearize_step(model, linearization_work, x, Scalar(0.01), forces, spart::StepIntegrator::rk4, x_next, A, B) && ok;
+  ok = plant.step_semi_implicit_euler(model, x, Scalar(0.001), forces) && ok;
+  for (const spart::StepIntegrator integrator : {spart::StepIntegrator::rk4, spart::StepIntegrator::semi_implicit_euler})
+    ok = spart::linearize_step(model, linearization_work, x, Scalar(0.01), forces, integrator, x_next, A, B) && ok;
   forces.frames = spart::ForceFrames{};
   ok = x.joint_positions.allFinite() && ok;
   // analysis: manipulability ellipsoids and a joint-space sweep

@@ -50,8 +50,9 @@ struct DynamicsData {
   /// Q_i = K_i + tr(G_i) 1 - G_i, with G_i = sum m_j (v_j - v_i)(r_j - r_i)^T, K_i = sum [omega_j x] I_j.
   Array<Vector3<Scalar>, NBodies> relative_momentum{};
   Array<Matrix3<Scalar>, NBodies> convective_moment{};
-  /// The calls that take ForceFrames: the applied forces in inertial components (tau0's force
-  /// part, the base's and each link's wrench), as the recursions use them.
+  /// Scratch of the calls that take ForceFrames: the applied forces turned into inertial
+  /// components (tau0's force part, the base's and each link's wrench) when a frame is
+  /// ForceFrame::body; not written otherwise (the inverse-dynamics calls leave the base force zero).
   Vector6<Scalar> inertial_base_force = Vector6<Scalar>::Zero(), inertial_base_wrench = Vector6<Scalar>::Zero();
   Matrix6N<Scalar, NB> inertial_link_wrenches;
 

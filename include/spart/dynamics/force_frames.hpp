@@ -13,14 +13,15 @@ namespace spart {
 /// Where the components of an applied force are fixed.
 enum class ForceFrame : unsigned char {
   inertial,  ///< in the inertial frame: the force keeps its direction as the body turns
-  body,      ///< in the frame of the body it acts on (R0 for the base, R_i for link i): it turns with the body
+  body,      ///< in the frame of the body it acts on, its CoM frame (kin.R[0] = R0 for the base, kin.R[i] for link i): it turns with the body
 };
 
 /// The frames of the forces applied to the system. The default, everything inertial except
 /// tau0's torque, is what the calls without a ForceFrames argument take.
 struct ForceFrames {
-  /// The force part of the base's generalized force tau0 = [torque; force]. Its torque part is
-  /// in the base frame either way (it pairs with the base-frame angular velocity).
+  /// The force part of the base's generalized force tau0 = [torque; force] (GeneralizedForces::base,
+  /// the thrusters; not base_wrench, which follows `wrenches`). Its torque part is in the base
+  /// frame either way (it pairs with the base-frame angular velocity).
   ForceFrame base_force = ForceFrame::inertial;
   /// The external wrenches wF0 (base) and wFm (links), torque and force alike, each at its
   /// body's centre of mass.

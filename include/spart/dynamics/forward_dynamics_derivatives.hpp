@@ -10,14 +10,14 @@
 namespace spart {
 
 namespace detail {
-/// forward_dynamics_derivatives with the forces in inertial components; loads_turn_with_bodies
-/// as for detail::inverse_dynamics_derivatives.
+/// forward_dynamics_derivatives with the forces in inertial components; wrench_frame as for
+/// detail::inverse_dynamics_derivatives.
 template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
 bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
                                   const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                                  bool loads_turn_with_bodies, DQ& dudot_dq, DU& dudot_du, DT& dudot_dtau) noexcept {
+                                  ForceFrame wrench_frame, DQ& dudot_dq, DU& dudot_du, DT& dudot_dtau) noexcept {
   const int nq = model.num_coordinates(), nu = 6 + nq;
   if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
     dudot_dq.derived().resize(nu, nu);
@@ -30,7 +30,7 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     ok = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
   }
   detail::inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
-                                       wF0, wFm, loads_turn_with_bodies, work.dtau_dq, work.dtau_du, work.inertia_matrix);
+                                       wF0, wFm, wrench_frame, work.dtau_dq, work.dtau_du, work.inertia_matrix);
   // H^-1 from the articulated inertias forward dynamics left in dyn (inverse dynamics does not
   // touch them): inverse_generalized_inertia without its first pass
   if constexpr (detail::Plain<DT>::RowsAtCompileTime == Dynamic || detail::Plain<DT>::ColsAtCompileTime == Dynamic)
@@ -70,8 +70,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DT0>& tau0, const Eigen::MatrixBase<DTm>& taum,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
-  return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, false, dudot_dq, dudot_du,
-                                              dudot_dtau);
+  return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, ForceFrame::inertial, dudot_dq,
+                                              dudot_du, dudot_dtau);
 }
 
 /// forward_dynamics_derivatives with the applied forces in the given frames (ForceFrames), as
@@ -79,7 +79,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
 /// tau_inertial = T(q) tau (T turns tau0's force by R0 when it is fixed in the base),
 /// H udot = T tau - (C u - N^T wF) gives dudot/dq = H^-1 (dT/dq tau - dtau_ID/dq), where the
 /// inverse-dynamics derivatives let the wrenches fixed in their bodies turn with them, and
-/// dudot/dtau = H^-1 T.
+/// dudot/dtau = H^-1 T. The workspace's inverse-dynamics derivatives (work.tau, work.dtau_dq,
+/// ...) are those of the inertial components, without the dT/dq term.
 template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
 bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
@@ -87,12 +88,12 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DTm>& taum, const Eigen::MatrixBase<DF0>& wF0,
                                   const Eigen::MatrixBase<DFm>& wFm, DQ&& dudot_dq, DU&& dudot_du, DT&& dudot_dtau) noexcept {
   if (frames.all_inertial())
-    return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, false, dudot_dq, dudot_du,
-                                                dudot_dtau);
+    return detail::forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, ForceFrame::inertial, dudot_dq,
+                                                dudot_du, dudot_dtau);
   detail::inertial_forces(model, kin, dyn, frames, tau0, wF0, wFm);
   const bool ok = detail::forward_dynamics_derivatives(model, kin, dyn, work, dyn.inertial_base_force, taum,
                                                        dyn.inertial_base_wrench, dyn.inertial_link_wrenches,
-                                                       frames.wrenches == ForceFrame::body, dudot_dq, dudot_du, dudot_dtau);
+                                                       frames.wrenches, dudot_dq, dudot_du, dudot_dtau);
   if (frames.base_force == ForceFrame::inertial) return ok;
   // T's rotation: d(R0 f_b)/dtheta_c = R0 (e_c x f_b), through H^-1's force columns; then
   // those columns times R0

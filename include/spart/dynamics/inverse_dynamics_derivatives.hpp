@@ -49,16 +49,16 @@ struct SubtreeWrenchRates {
 }  // namespace detail
 
 namespace detail {
-/// inverse_dynamics_derivatives with the external wrenches wF0, wFm in inertial components;
-/// loads_turn_with_bodies: they are fixed in their bodies (turned into inertial components at
-/// this configuration), so that in a frame moving with a subtree they do not change and add
+/// inverse_dynamics_derivatives with the external wrenches wF0, wFm in inertial components, and
+/// the frame they are fixed in: ForceFrame::body when they were turned from their bodies' frames
+/// at this configuration, so that in a frame moving with a subtree they do not change and add
 /// nothing to E.
 template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
 void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
                                   const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                                  bool loads_turn_with_bodies, DQ& dtau_dq, DU& dtau_du, DH& dtau_dudot) noexcept {
+                                  ForceFrame wrench_frame, DQ& dtau_dq, DU& dtau_du, DH& dtau_dudot) noexcept {
   const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
   if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
     dtau_dq.derived().resize(nu, nu);
@@ -107,7 +107,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     work.momentum[k] = m * vc;
     // E's top block [n x] + [(r - o) x][f x] = [n x] + f c^T - (c.f) 1; loads fixed in their
     // bodies move with them and add nothing
-    const Vector6<Scalar> load = loads_turn_with_bodies ? Vector6<Scalar>::Zero()
+    const Vector6<Scalar> load = wrench_frame == ForceFrame::body ? Vector6<Scalar>::Zero()
                                  : i == 0              ? Vector6<Scalar>(wF0)
                                                        : Vector6<Scalar>(wFm.col(i - 1));
     const Vector3<Scalar> f = load.template tail<3>();
@@ -245,13 +245,15 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
-  detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, false, dtau_dq, dtau_du, dtau_dudot);
+  detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, ForceFrame::inertial, dtau_dq, dtau_du, dtau_dudot);
 }
 
 /// inverse_dynamics_derivatives with the applied forces in the given frames (ForceFrames), as
 /// inverse_dynamics with ForceFrames: wrenches fixed in their bodies turn with them as the
 /// configuration changes, and with frames.base_force = body the rows of tau0's force are those
-/// of R0^T f (which also turns with dtheta: d(R0^T f)/dtheta gains [(R0^T f) x]).
+/// of R0^T f (which also turns with dtheta: d(R0^T f)/dtheta gains [(R0^T f) x]); dtau_dudot's
+/// force rows are then R0^T times H's, no longer symmetric. work.tau holds [tau0; taum] in the
+/// frames asked for.
 template <class Scalar, int N, int NB, class D0d, class DMd, class DF0, class DFm, class DQ, class DU, class DH>
 void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsData<Scalar, N, NB>& kin,
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
@@ -259,11 +261,12 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DMd>& umdot, const Eigen::MatrixBase<DF0>& wF0,
                                   const Eigen::MatrixBase<DFm>& wFm, DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
   if (frames.wrenches == ForceFrame::inertial) {
-    detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, false, dtau_dq, dtau_du, dtau_dudot);
+    detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, ForceFrame::inertial, dtau_dq, dtau_du,
+                                         dtau_dudot);
   } else {
     detail::inertial_forces(model, kin, dyn, frames, Vector6<Scalar>::Zero(), wF0, wFm);
     detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, dyn.inertial_base_wrench,
-                                         dyn.inertial_link_wrenches, true, dtau_dq, dtau_du, dtau_dudot);
+                                         dyn.inertial_link_wrenches, ForceFrame::body, dtau_dq, dtau_du, dtau_dudot);
   }
   if (frames.base_force == ForceFrame::inertial) return;
   // the force rows of R0^T f: each column turned by R0^T; the turn dtheta adds f_b x e_c
