@@ -206,6 +206,15 @@ if(TARGET spart_lqr_recovery)
   target_compile_options(spart_lqr_recovery_test PRIVATE $<$<CONFIG:Debug>:-O1>)
   gtest_discover_tests(spart_lqr_recovery_test DISCOVERY_TIMEOUT 60)
 endif()
+# The FreeRTOS images' flight loop (examples/freertos) without a kernel: missed deadlines, plant
+# overruns, lost, stale and refused commands, torn reads, non-finite samples, the safe command
+# and the return to control. -O1 in Debug builds, as the examples above.
+add_executable(spart_flight_loop_test examples/flight_loop_test.cpp)
+target_include_directories(spart_flight_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/examples/embedded
+  ${PROJECT_SOURCE_DIR}/examples/freertos)
+target_link_libraries(spart_flight_loop_test PRIVATE spart::spart spart_warnings GTest::gtest_main)
+target_compile_options(spart_flight_loop_test PRIVATE $<$<CONFIG:Debug>:-O1>)
+gtest_discover_tests(spart_flight_loop_test DISCOVERY_TIMEOUT 60)
 # A run of an example program: its exit status, output and CSV log (examples/expect_run.cmake).
 #   spart_program_test(name target exit "args" "expected output" [HEADER regex] [MIN_LINES n])
 function(spart_program_test name target exit args output)

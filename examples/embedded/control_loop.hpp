@@ -9,6 +9,8 @@
 // Fixed sizes, noexcept, no allocation: what a flight controller runs.
 #pragma once
 
+#include "rejoin.hpp"
+
 #include <spart/spart.hpp>
 
 namespace spart::embedded {
@@ -42,7 +44,8 @@ class ArmController {
   /// Starts at rest in the setup's initial joint angles (the reference line starts at the
   /// end-effector's position there).
   explicit ArmController(const LoopSetup<Scalar, N>& setup)
-      : arm_(setup.arm), offset_(setup.offset), kin_(arm_.model), dyn_(arm_.model),
+      : arm_(setup.arm), offset_(setup.offset), rows_(setup.task_rows.template tail<3>()), kin_(arm_.model),
+        dyn_(arm_.model),
         rates_(arm_.model, rates_options(arm_, setup.task_rows)), torques_(arm_.model, torque_options()),
         q_ref_(setup.initial_joints) {
     sense(initial_state(setup));
@@ -64,31 +67,104 @@ class ArmController {
 
   /// The torques at time t (s since the start) on the kinematics of sense(); the joint
   /// reference advances by dt (s, the time since the previous control step). False when the
-  /// rate or torque solve failed (the torques are then not to be applied).
+  /// rate or torque solve failed (the torques are then not to be applied): the joint reference
+  /// then keeps its last value, so that a step on a non-finite state does not poison the steps
+  /// after it.
   bool control(Scalar t, Scalar dt) noexcept {
-    const Scalar s = t < path_time() ? t / path_time() : Scalar(1);
-    const Scalar blend = s * s * s * (Scalar(10) - Scalar(15) * s + Scalar(6) * s * s);
-    const Scalar speed = t < path_time() ? Scalar(30) * s * s * (Scalar(1) - s) * (Scalar(1) - s) / path_time() : Scalar(0);
-    const Vector3<Scalar> reference = start_ + blend * offset_;
+    Vector3<Scalar> reference, velocity;
+    task(t, reference, velocity);
     const Vector3<Scalar> p = end_effector();
-    const Scalar error = (p - reference).norm();
-    if (error > max_path_error_) max_path_error_ = error;
+    path_error_ = (p - reference).norm();
+    if (path_error_ > max_path_error_) max_path_error_ = path_error_;
+    if (rejoin_.active(t)) rejoin_.add(t, reference, velocity);
 
     Vector6<Scalar> twist = Vector6<Scalar>::Zero();
-    twist.template tail<3>() = speed * offset_ + Scalar(5) * (reference - p);
+    twist.template tail<3>() = velocity + Scalar(5) * (reference - p);
     const Vector6<Scalar> momentum = Vector6<Scalar>::Zero();  // starts at rest, no external force
     const VectorN<Scalar, N>& qdot_ref = rates_(arm_.model, kin_, dyn_, twist, momentum);
-    q_ref_ += dt * qdot_ref;
+    if (!rates_.ok() || !qdot_ref.allFinite()) return false;
+    // After a restart the joint reference takes over from the held torques: the measured joint
+    // angles, offset so that the computed torque's acceleration command,
+    // K_d (qdot_ref - qdot) + K_p (q_ref - q), is the acceleration the held torques give.
+    VectorN<Scalar, N> q_from = q_ref_;
+    if (restarting_) q_from = joints_ + (held_acceleration_ - damping() * (qdot_ref - kin_.joint_rates)) / stiffness();
+    const VectorN<Scalar, N> q_ref = q_from + dt * qdot_ref;
     const VectorN<Scalar, N> zero = VectorN<Scalar, N>::Zero();
     const Matrix6N<Scalar, N> no_wrenches = Matrix6N<Scalar, N>::Zero();
-    return rates_.ok() && torques_(arm_.model, kin_, dyn_, joints_, q_ref_, qdot_ref, zero, Vector6<Scalar>::Zero(),
-                                   no_wrenches);
+    if (!torques_(arm_.model, kin_, dyn_, joints_, q_ref, qdot_ref, zero, Vector6<Scalar>::Zero(), no_wrenches))
+      return false;
+    q_ref_ = q_ref;
+    restarting_ = false;
+    return true;
   }
+
+  /// The largest acceleration (m/s^2) the rejoining adds to the task's reference point.
+  static constexpr Scalar rejoin_acceleration() { return Scalar(0.3); }
+  /// The shortest rejoining window (s).
+  static constexpr Scalar shortest_rejoin() { return Scalar(0.3); }
+
+  /// Restarts from the state of the last sense(), at time t (s), after a period in which the
+  /// controller's torques were not applied (the drives held `held`, N m, e.g. their safe
+  /// command at the measured rates): the reference the controller integrated no longer
+  /// describes the arm, and tracking it would start with a jump in torque. The next successful
+  /// control() takes over bumplessly:
+  ///  - its torques are `held` (up to rounding): the joint reference restarts from the measured
+  ///    joint angles, offset by what the joint-space PD needs for the acceleration `held` gives
+  ///    (forward dynamics, whose inverse dynamics are `held`); the offset then decays with the
+  ///    computed-torque loop's own error dynamics (critically damped, 20 rad/s);
+  ///  - the reference point restarts from the end-effector's measured position and velocity and
+  ///    its acceleration under `held`, and rejoins the task's point at the end of a window
+  ///    (rejoin.hpp; rejoin_end()): the shortest in which the position and velocity
+  ///    differences need at most rejoin_acceleration(), and at least shortest_rejoin(). A
+  ///    restart inside the window of an earlier one keeps that window: restarts faster than
+  ///    the windows would otherwise keep the reference near the arm and the arm off its task.
+  /// False when the forward dynamics failed (no restart then).
+  bool restart(Scalar t, const VectorN<Scalar, N>& held) noexcept {
+    Vector6<Scalar> base_acceleration;
+    const Matrix6N<Scalar, N> no_wrenches = Matrix6N<Scalar, N>::Zero();
+    if (!forward_dynamics(arm_.model, kin_, dyn_, Vector6<Scalar>::Zero().eval(), held, Vector6<Scalar>::Zero().eval(),
+                          no_wrenches, base_acceleration, held_acceleration_) ||
+        !held_acceleration_.allFinite())
+      return false;
+    restarting_ = true;
+    if (rejoin_.active(t)) return true;
+    Vector3<Scalar> reference, velocity, acceleration;
+    task(t, reference, velocity, acceleration);
+    rejoin_.start(t, rows_.cwiseProduct(end_effector() - reference), rows_.cwiseProduct(end_effector_velocity() - velocity),
+                  rows_.cwiseProduct(end_effector_acceleration() - acceleration), rejoin_acceleration(),
+                  shortest_rejoin());
+    return true;
+  }
+
+  /// The end of the last restart's rejoining window (s); -1 before the first restart.
+  Scalar rejoin_end() const noexcept { return rejoin_.end(); }
 
   const VectorN<Scalar, N>& torques() const noexcept { return torques_.torques(); }
   Scalar max_path_error() const noexcept { return max_path_error_; }
+  /// |end-effector - reference| of the last control() (m).
+  Scalar path_error() const noexcept { return path_error_; }
+  /// |end-effector - the task's point at time t| in the state of the last sense() (m).
+  Scalar path_error_at(Scalar t) const noexcept {
+    Vector3<Scalar> reference, velocity;
+    task(t, reference, velocity);
+    return (end_effector() - reference).norm();
+  }
+  /// The joint reference the torques track.
+  const VectorN<Scalar, N>& joint_reference() const noexcept { return q_ref_; }
   /// The end-effector's position in the state of the last sense().
   Vector3<Scalar> end_effector() const noexcept { return point_on_body(kin_, N, arm_.end_effector.p); }
+  /// The end-effector's velocity in the state of the last sense().
+  Vector3<Scalar> end_effector_velocity() const noexcept {
+    const Vector6<Scalar>& t = kin_.twist[static_cast<std::size_t>(N)];
+    return t.template tail<3>() + t.template head<3>().cross(end_effector() - kin_.r[static_cast<std::size_t>(N)]);
+  }
+  /// The end-effector's acceleration for the twist rates in kinematics() (those of the last
+  /// forward or inverse dynamics).
+  Vector3<Scalar> end_effector_acceleration() const noexcept {
+    const auto k = static_cast<std::size_t>(N);
+    const Vector3<Scalar> r = end_effector() - kin_.r[k], w = kin_.twist[k].template head<3>();
+    return kin_.twist_rate[k].template tail<3>() + kin_.twist_rate[k].template head<3>().cross(r) + w.cross(w.cross(r));
+  }
   const Model<Scalar, N, N>& model() const noexcept { return arm_.model; }
   KinematicsData<Scalar, N>& kinematics() noexcept { return kin_; }
   DynamicsData<Scalar, N>& dynamics() noexcept { return dyn_; }
@@ -104,14 +180,32 @@ class ArmController {
     o.damping = Scalar(1e-3);
     return o;
   }
+  /// The task: the reference point and its velocity at time t, on the straight line with
+  /// minimum-jerk timing, at rest at its end after path_time().
+  void task(Scalar t, Vector3<Scalar>& reference, Vector3<Scalar>& velocity) const noexcept {
+    const Scalar s = t < path_time() ? t / path_time() : Scalar(1);
+    const Scalar blend = s * s * s * (Scalar(10) - Scalar(15) * s + Scalar(6) * s * s);
+    const Scalar speed = t < path_time() ? Scalar(30) * s * s * (Scalar(1) - s) * (Scalar(1) - s) / path_time() : Scalar(0);
+    reference = start_ + blend * offset_;
+    velocity = speed * offset_;
+  }
+  /// The same with the point's acceleration.
+  void task(Scalar t, Vector3<Scalar>& reference, Vector3<Scalar>& velocity, Vector3<Scalar>& acceleration) const noexcept {
+    task(t, reference, velocity);
+    const Scalar s = t < path_time() ? t / path_time() : Scalar(1), T = path_time();
+    acceleration = (t < path_time() ? Scalar(60) * s * (Scalar(1) - s) * (Scalar(1) - Scalar(2) * s) / (T * T) : Scalar(0)) * offset_;
+  }
+  static constexpr Scalar stiffness() { return Scalar(400); }
+  static constexpr Scalar damping() { return Scalar(40); }
   static typename ComputedTorque<Scalar, N>::Options torque_options() {
     typename ComputedTorque<Scalar, N>::Options o;
-    o.stiffness.setConstant(Scalar(400));
-    o.damping.setConstant(Scalar(40));
+    o.stiffness.setConstant(stiffness());
+    o.damping.setConstant(damping());
     return o;
   }
   DhModel<Scalar, N, N> arm_;
   Vector3<Scalar> offset_;
+  Vector3<Scalar> rows_;  ///< the controlled rows of the point's velocity (1 = controlled)
   KinematicsData<Scalar, N> kin_;
   DynamicsData<Scalar, N> dyn_;
   ResolvedMotionRate<Scalar, N> rates_;
@@ -120,6 +214,10 @@ class ArmController {
   VectorN<Scalar, N> joints_ = VectorN<Scalar, N>::Zero();  ///< of the last sense()
   Vector3<Scalar> start_ = Vector3<Scalar>::Zero();
   Scalar max_path_error_ = Scalar(0);
+  Scalar path_error_ = Scalar(0);
+  VectorN<Scalar, N> held_acceleration_ = VectorN<Scalar, N>::Zero();  ///< of the torques a restart takes over from
+  Rejoin<Scalar> rejoin_;
+  bool restarting_ = false;
 };
 
 /// The simulated arm standing in for the hardware: RK4 on the O(n) forward dynamics, the
@@ -136,6 +234,12 @@ class ArmPlant {
     return plant_.step(model_, state_, h, forces_);
   }
   const FloatingBaseState<Scalar, N>& state() const noexcept { return state_; }
+  const Model<Scalar, N, N>& model() const noexcept { return model_; }
+  /// 1/2 u^T H u of the current state (J).
+  Scalar kinetic_energy() noexcept {
+    plant_.update(model_, state_);
+    return spart::kinetic_energy(model_, plant_.kinematics());
+  }
 
  private:
   Model<Scalar, N, N> model_;

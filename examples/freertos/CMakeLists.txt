@@ -71,23 +71,35 @@ enable_testing()
 spart_image_objects_test(spart_freertos_${SPART_ARM_QEMU_MACHINE}_objects_independent_of_the_clone)
 # The same image at several emulated clocks (QEMU -icount shift=N: 2^N ns per instruction, so
 # 1000 / 2^N MIPS). Each run passes only with every deadline met, the host's outcome, every
-# stack margin >= 25 % and status 0; at the slow clock (where the plant cannot keep 1 kHz) the
-# image must report the misses, apply the safe command and exit with status 2.
+# stack margin >= 25 % and status 0. At the slow clock the plant cannot keep 1 kHz: it must miss
+# every deadline, catch up the skipped milliseconds, and the loop must keep control (status 2,
+# no safe command).
 set(SPART_FREERTOS_SHIFTS 2 3 4 CACHE STRING "-icount shifts at which every deadline must be met")
-set(SPART_FREERTOS_SLOW_SHIFT 5 CACHE STRING "-icount shift too slow for the controller")
+set(SPART_FREERTOS_SLOW_SHIFT 5 CACHE STRING "-icount shift too slow for the plant")
 set(run ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_freertos> -DMACHINE=${SPART_ARM_QEMU_MACHINE})
 set(script -P ${CMAKE_CURRENT_SOURCE_DIR}/run_image.cmake)
 foreach(shift IN LISTS SPART_FREERTOS_SHIFTS)
   add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_shift${shift} COMMAND ${run} -DSHIFT=${shift} -DSTATUS=0 ${script})
 endforeach()
 add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_overrun
-  COMMAND ${run} -DSHIFT=${SPART_FREERTOS_SLOW_SHIFT} -DSTATUS=2 "-DEXPECT=zero torque for [1-9][0-9]* steps" ${script})
-# The path of a control job that ends late, at a clock where the plant keeps its deadlines:
-# every 100th control job (10 in the run) does 200,000 more instructions, so it misses its
-# deadline; the plant must keep every deadline, and the controller must recover each time.
+  COMMAND ${run} -DSHIFT=${SPART_FREERTOS_SLOW_SHIFT} -DSTATUS=2
+          "-DEXPECT=task plant: jobs [0-9]+, deadline misses [1-9][0-9][0-9][0-9],.*controller: safe commands 0 .*plant catch-ups [1-9][0-9][0-9][0-9]"
+          ${script})
+# A control job that ends late, at 125 MIPS: every 100th control job (10 in the run) does 1.5
+# million more instructions, 12 ms, more than its period whatever the other tasks take. The
+# plant must keep every deadline, the controller must miss 10 and return to control each time,
+# tracking the task within the bounds afterwards (the image checks them).
 add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_late_job
-  COMMAND ${run} -DSHIFT=4 -DSTATUS=2 -DARGUMENT=overload=200000/100
-          "-DEXPECT=task plant: jobs 10000, deadline misses 0,.*task controller: jobs [0-9]+, deadline misses 10,.*recovered 10 times"
+  COMMAND ${run} -DSHIFT=3 -DSTATUS=2 -DARGUMENT=overload=1500000/100
+          "-DEXPECT=longer than the 10 ms period by itself.*task plant: jobs 10000, deadline misses 0,.*task controller: jobs [0-9]+, deadline misses 10,.*recovered 10 times.*return to control: within the bounds"
+          ${script})
+# A burst of plant overruns, at 125 MIPS: every 1000th plant job (10 in the run) does 2 million
+# more instructions, 16 ms, and skips 16 releases. Its next job must integrate the milliseconds
+# missed, and the loop must return to control within 3 control periods of the burst's end and
+# track the task within the bounds afterwards (the image checks them).
+add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_plant_overload
+  COMMAND ${run} -DSHIFT=3 -DSTATUS=2 -DARGUMENT=plant-overload=2000000/1000
+          "-DEXPECT=longer than the 1 ms period by itself.*task plant: jobs [0-9]+, deadline misses [1-9][0-9]*,.*recovered 10 times.*plant catch-ups [1-9][0-9]*.*return to control: within the bounds"
           ${script})
 add_test(NAME spart_freertos_${SPART_ARM_QEMU_MACHINE}_symbols
   COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:spart_freertos> -P ${CMAKE_CURRENT_SOURCE_DIR}/../embedded/check_image.cmake)

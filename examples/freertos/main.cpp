@@ -11,8 +11,11 @@
 // docs/embedded.md ("Running under FreeRTOS", "Deadlines, overruns and faults"). After run_ms
 // the monitor compares the outcome with the host's (expected_rtos.hpp), prints the report and
 // ends the run:
-//   0 every deadline met, outcome as on the host, every stack margin >= 25 %, a 1 ms tick
-//   1 a check failed        2 deadline misses, after which the drives held the safe command
+//   0 every deadline met, outcome as on the host, no joint past a limit, every stack margin
+//     >= 25 %, a 1 ms tick
+//   1 a check failed
+//   2 deadline misses, after which the drives held the safe command and the loop returned to
+//     control within the bounds of flight_loop.hpp (after plant overruns within 3 periods)
 //   3 fault (startup.cpp)   4 failed configASSERT   5 stack overflow
 #include "expected_rtos.hpp"
 #include "board.hpp"
@@ -96,9 +99,14 @@ struct JobStats {
   }
 };
 JobStats stats[task_count];
-std::atomic<std::uint32_t> safe_commands{0}, stale_samples{0}, failed_steps{0}, recoveries{0};
 std::atomic<bool> plant_done{false}, controller_done{false};
 bool plant_ok = true;
+// The last burst of plant overruns (consecutive jobs that ended late): the release of its first
+// job and the end of its last (ticks), and the longest time from such an end to the return of
+// a safe episode that began in the burst or within a control period after it (ms). Written by
+// the plant task only.
+std::uint32_t overrun_release = 0, overrun_end = 0, plant_returns = 0, longest_return_ms = 0;
+bool plant_overran = false, in_burst = false;
 
 // ---- the jobs and what they exchange, in static storage ---------------------------------------
 alignas(Plant) unsigned char plant_storage[sizeof(Plant)];
@@ -118,20 +126,25 @@ StackType_t controller_stack[stack_words[controller_task]];
 StackType_t monitor_stack[stack_words[monitor_task]];
 StaticTask_t tcbs[task_count];
 
-// ---- a test of the overrun path: extra work in some control jobs ------------------------------
+// ---- tests of the overrun paths: extra work in some jobs ---------------------------------------
 // `-semihosting-config ...,arg=spart_freertos,arg=overload=N/K` makes every K-th control job
-// (jobs K/2, K/2 + K, ...) run N more instructions, as a heavier control law would, so that a
-// run shows a control job finishing late, the safe command, the skipped release and the
-// recovery while the plant keeps its deadlines. Without the argument no job carries extra work.
+// (jobs K/2, K/2 + K, ...) run N more instructions, as a heavier control law would: a control
+// job that finishes late, the safe command, the skipped releases and the return to control.
+// `arg=plant-overload=N/K` does the same to the plant's jobs: a burst of plant overruns (the
+// skipped releases and their catch-up, stale samples, missing commands) and the return.
+// Without the arguments no job carries extra work.
 struct Overload {
   std::uint32_t instructions = 0;
   std::uint32_t every = 0;
+  bool due(std::uint32_t job) const { return every > 0 && job % every == every / 2; }
 };
-Overload overload;
+Overload overload, plant_overload;
 
-/// The number after `key` in text (0 when absent), and where it ends.
-std::uint32_t number_after(const char* text, const char* key, const char** end) {
-  for (const char* p = text; *p; ++p) {
+/// N/K after `key` at the start of an argument of the command line (none when absent or
+/// malformed).
+Overload parse_overload(const char* line, const char* key) {
+  for (const char* p = line; *p; ++p) {
+    if (p != line && p[-1] != ' ') continue;  // the arguments are separated by spaces
     const char* k = key;
     const char* q = p;
     while (*k && *q == *k) {
@@ -139,13 +152,28 @@ std::uint32_t number_after(const char* text, const char* key, const char** end) 
       ++q;
     }
     if (*k) continue;
-    std::uint32_t v = 0;
-    while (*q >= '0' && *q <= '9') v = 10u * v + static_cast<std::uint32_t>(*q++ - '0');
-    *end = q;
-    return v;
+    Overload o;
+    while (*q >= '0' && *q <= '9') o.instructions = 10u * o.instructions + static_cast<std::uint32_t>(*q++ - '0');
+    if (*q++ != '/') return Overload{};
+    while (*q >= '0' && *q <= '9') o.every = 10u * o.every + static_cast<std::uint32_t>(*q++ - '0');
+    return o.instructions > 0 && o.every > 0 ? o : Overload{};
   }
-  *end = text;
-  return 0;
+  return Overload{};
+}
+
+double instructions_per_count = 0;  // calibrated before the scheduler starts
+double mips() { return instructions_per_count * timer_hz / 1e6; }
+
+/// What an overload is at this clock: its time, against the period of the job it burdens.
+void announce(const Overload& o, const char* job, std::uint32_t period_ms) {
+  if (o.every == 0) return;
+  const double ms = o.instructions / (mips() * 1e3);
+  Text t;
+  (t << "spart-freertos: test of the overrun path: " << o.instructions << " more instructions in every " << o.every
+     << "th " << job << " job (" << ms << " ms at " << mips() << " MIPS, "
+     << (ms > period_ms ? "longer than" : "within") << " the " << static_cast<unsigned long>(period_ms)
+     << " ms period by itself)")
+      .print();
 }
 
 /// SYS_GET_CMDLINE: the arguments QEMU was given after the image (`arg=` of -semihosting-config).
@@ -156,17 +184,10 @@ void read_arguments() {
     int size;
   } block = {line, static_cast<int>(sizeof line)};
   if (semihost(0x15, &block) != 0) return;
-  const char* rest = line;
-  overload.instructions = number_after(line, "overload=", &rest);
-  if (*rest == '/') overload.every = number_after(rest, "/", &rest);
-  if (overload.instructions > 0 && overload.every > 0) {
-    Text t;
-    (t << "spart-freertos: test of the overrun path: " << overload.instructions << " more instructions in every "
-       << overload.every << "th control job")
-        .print();
-  } else {
-    overload = Overload{};
-  }
+  overload = parse_overload(line, "overload=");
+  plant_overload = parse_overload(line, "plant-overload=");
+  announce(overload, "control", control_period_ms);
+  announce(plant_overload, "plant", plant_period_ms);
 }
 
 // ---- the tasks --------------------------------------------------------------------------------
@@ -175,17 +196,32 @@ void plant_task_main(void*) {
   for (;;) {
     xTaskDelayUntil(&release, plant_period_ms);
     const std::uint64_t start = cpu_time(plant_task);
-    plant_ok = plant->run(*sensed, *commanded) && plant_ok;
+    // The arm up to this release, the milliseconds of any releases skipped before it included.
+    plant_ok = plant->run(*sensed, *commanded, release < run_ms ? release : run_ms) && plant_ok;
+    const std::uint32_t job = stats[plant_task].releases.load(std::memory_order_relaxed);
+    if (plant_overload.due(job)) spin(plant_overload.instructions / 2 + 1);
     stats[plant_task].add(cpu_time(plant_task) - start);
     stats[plant_task].releases.fetch_add(1, std::memory_order_relaxed);
+    if (plant->returns() != plant_returns) {  // the drives took the controller's command again
+      plant_returns = plant->returns();
+      const std::uint32_t began = plant->episode_start();
+      if (plant_overran && began - overrun_release <= overrun_end + control_period_ms - overrun_release &&
+          release - overrun_end > longest_return_ms)
+        longest_return_ms = release - overrun_end;
+    }
     const TickType_t end = xTaskGetTickCount();
     // (Tick arithmetic by differences: right across the tick counter's wrap.)
     if (end != release) {  // ended after its next release: skip to the next one still ahead
       stats[plant_task].misses.fetch_add(1, std::memory_order_relaxed);
       stats[plant_task].skipped.fetch_add(end - release, std::memory_order_relaxed);
+      if (!in_burst) overrun_release = release;
+      plant_overran = in_burst = true;
+      overrun_end = end;
       release = end;
+    } else {
+      in_burst = false;
     }
-    if (plant->step() >= run_ms) {
+    if (plant->tick() >= run_ms) {
       plant_done = true;
       vTaskSuspend(nullptr);
     }
@@ -193,8 +229,11 @@ void plant_task_main(void*) {
 }
 
 void controller_task_main(void*) {
-  TickType_t release = xTaskGetTickCount();
-  bool after_safe = false;
+  // Releases at the multiples of the period from tick 0, the ticks at which the drives expect
+  // the commands (a task started late waits for the next one).
+  const TickType_t started = xTaskGetTickCount();
+  TickType_t release = (started + control_period_ms - 1) / control_period_ms * control_period_ms;
+  if (release != started) vTaskDelay(release - started);
   for (;;) {
     if (release >= run_ms) {
       controller_done = true;
@@ -203,23 +242,14 @@ void controller_task_main(void*) {
     const std::uint64_t start = cpu_time(controller_task);
     const ControlResult result = controller->compute(*sensed, release);
     const std::uint32_t job = stats[controller_task].releases.load(std::memory_order_relaxed);
-    if (overload.every > 0 && job % overload.every == overload.every / 2) spin(overload.instructions / 2 + 1);
+    if (overload.due(job)) spin(overload.instructions / 2 + 1);
     // Hand the torques over only before the deadline: checked and published with the tick
-    // masked, so the plant's job at the deadline either sees them or the miss is counted.
+    // masked, so the plant's job at the deadline either sees them or the miss is counted (and
+    // otherwise the safe command, in the same critical section).
     taskENTER_CRITICAL();
     const bool on_time = xTaskGetTickCount() - release < control_period_ms;
-    if (on_time && result == ControlResult::ok) commanded->publish(controller->command());
+    controller->hand_over(result, on_time, *commanded);
     taskEXIT_CRITICAL();
-    if (!on_time || result != ControlResult::ok) {
-      commanded->publish(Controller::safe_command());
-      safe_commands.fetch_add(1, std::memory_order_relaxed);
-      if (result == ControlResult::stale_sample) stale_samples.fetch_add(1, std::memory_order_relaxed);
-      if (result == ControlResult::failed) failed_steps.fetch_add(1, std::memory_order_relaxed);
-      after_safe = true;
-    } else if (after_safe) {
-      recoveries.fetch_add(1, std::memory_order_relaxed);
-      after_safe = false;
-    }
     stats[controller_task].add(cpu_time(controller_task) - start);
     stats[controller_task].releases.fetch_add(1, std::memory_order_relaxed);
     if (!on_time) {  // resume at the next release still ahead, with a fresh sample
@@ -234,7 +264,6 @@ void controller_task_main(void*) {
 }
 
 double microseconds(std::uint64_t counts) { return static_cast<double>(counts) * 1e6 / timer_hz; }
-double instructions_per_count = 0;  // calibrated before the scheduler starts
 
 /// Instructions of 2n (a subs/bne loop), timed: the emulated (or real) instruction rate.
 void calibrate() {
@@ -248,7 +277,7 @@ void telemetry(TickType_t tick) {
   Sample<Scalar, joints> s;
   const bool read = sensed->read(s);
   Text t;
-  (t << "t " << static_cast<unsigned long>(tick) << " ms: step " << static_cast<unsigned long>(s.step) << (read ? "" : " (unread)")
+  (t << "t " << static_cast<unsigned long>(tick) << " ms: sample " << static_cast<unsigned long>(s.tick) << (read ? "" : " (unread)")
      << ", q " << s.state.joint_positions(0) << " " << s.state.joint_positions(1) << " " << s.state.joint_positions(2)
      << " " << s.state.joint_positions(3) << ", control jobs " << stats[controller_task].releases.load()
      << ", misses plant " << stats[plant_task].misses.load() << " controller " << stats[controller_task].misses.load())
@@ -257,7 +286,7 @@ void telemetry(TickType_t tick) {
 
 int report(std::uint64_t elapsed) {
   Text t;
-  const double mips = instructions_per_count * timer_hz / 1e6;
+  const double mips = ::mips();
   const double tick_us = microseconds(elapsed) / static_cast<double>(xTaskGetTickCount());
   (t << "spart-freertos: " << (sizeof(Scalar) == 4 ? "float" : "double") << ", emulated clock " << mips << " MIPS, "
      << static_cast<unsigned long>(run_ms) << " plant steps in " << static_cast<unsigned long>(xTaskGetTickCount())
@@ -273,7 +302,7 @@ int report(std::uint64_t elapsed) {
   const auto got = outcome(last.state, c.end_effector(), c.max_path_error());
   int worst_index = 0;
   const double worst = largest_difference(got, expected, worst_index);
-  const bool match = read && last.step == run_ms && plant_ok && worst <= tolerance;
+  const bool match = read && last.tick == run_ms && plant_ok && worst <= tolerance;
   (t << "end-effector " << got.values[11] << " " << got.values[12] << " m, max path error " << got.values[14]
      << " m; largest difference from the host (double): " << worst << " (" << outcome_names[worst_index]
      << "), tolerance " << tolerance << (match ? "" : " MISMATCH")).print();
@@ -305,26 +334,53 @@ int report(std::uint64_t elapsed) {
   (t << "scheduler " << 100.0 * scheduler_share << " % of the CPU; a control period needs "
      << static_cast<long>(period_demand + 0.5) << " instructions at worst: every deadline met from "
      << period_demand / 1e4 << " MIPS").print();
-  (t << "controller: safe commands " << safe_commands.load() << " (stale samples " << stale_samples.load()
-     << ", failed steps " << failed_steps.load() << "), recovered " << recoveries.load() << " times; plant: zero torque for "
-     << plant->safe_steps() << " steps in " << plant->safe_episodes() << " episodes, commands missing at their step "
-     << plant->missed_commands()).print();
+  const Controller& cj = *controller;
+  const Plant& p = *plant;
+  const double final_error = static_cast<double>(c.path_error_at(static_cast<Scalar>(run_ms) / Scalar(1000)));
+  (t << "controller: safe commands " << cj.safe_commands() << " (late jobs " << cj.late_jobs() << ", stale samples "
+     << cj.stale_samples() << " of them unread " << cj.unread_samples() << ", failed steps " << cj.failed_steps()
+     << "), recovered " << cj.recoveries() << " times; path error after the returns' rejoining (up to "
+     << cj.longest_rejoin() << " s) at most " << cj.settled_error() << " m, at the end " << final_error << " m")
+      .print();
+  (t << "drives (" << (p.drives().policy == SafePolicy::joint_damping ? "joint damping" : "zero torque")
+     << "): safe for " << p.safe_ms() << " ms in " << p.safe_episodes() << " episodes, returns " << p.returns()
+     << ", longest episode " << p.longest_episode_ms() << " ms; commands missing at their tick " << p.missed_commands()
+     << ", refused " << p.refused_commands() << ", unread " << p.unread_commands() << "; plant catch-ups " << p.catch_ups())
+      .print();
+  (t << "drives: set-point change at a return at most " << p.largest_return_jump()
+     << " N m; kinetic energy at an episode's end at most " << p.largest_energy_ratio()
+     << " of its start; closest to a joint limit " << p.closest_to_limit() << " rad (joint " << p.closest_joint() + 1 << ")")
+      .print();
+  if (plant_overran && p.returns() > 0)
+    (t << "after plant overruns the drives took the controller's command again at most " << longest_return_ms
+       << " ms after the overrun ended").print();
+  // The loop returned to control after any trouble: every safe episode ended in a return, the
+  // path error after the returns' rejoining and at the end within flight_loop.hpp's bounds, no
+  // joint past a limit, and after plant overruns the drives on the controller's command again
+  // within 3 control periods.
+  const bool returned = p.returns() == p.safe_episodes() && static_cast<double>(cj.settled_error()) <= return_path_error &&
+                        final_error <= final_path_error && p.closest_to_limit() > Scalar(0) &&
+                        longest_return_ms <= 3 * control_period_ms;
+  if (p.safe_episodes() > 0)
+    (t << "return to control: " << (returned ? "within" : "NOT within") << " the bounds (path error after the rejoining <= "
+       << return_path_error << " m, at the end <= " << final_path_error
+       << " m, no joint past a limit, after a plant overrun <= 30 ms)").print();
 
   const std::uint32_t misses =
       stats[plant_task].misses.load() + stats[controller_task].misses.load() + plant->missed_commands();
-  const std::uint32_t controller_trouble = stats[controller_task].misses.load() + stale_samples.load() +
-                                           failed_steps.load() + plant->missed_commands();
+  const std::uint32_t controller_trouble =
+      stats[controller_task].misses.load() + cj.stale_samples() + cj.failed_steps() + plant->missed_commands();
   // The overrun behaviour took effect: after trouble in the controller (a late job, a stale
-  // sample, a failed step, a command missing at its step) the drives held zero torque for at
-  // least one step, and they never did without such trouble. Misses of the plant alone need
+  // sample, a failed step, a command missing at its tick) the drives held the safe command for
+  // at least one step, and they never did without such trouble. Misses of the plant alone need
   // no safe command: status 2 says the misses were seen and handled as documented.
-  const bool safe_applied = (controller_trouble > 0) == (plant->safe_steps() > 0);
+  const bool safe_applied = (controller_trouble > 0) == (plant->safe_ms() > 0);
   int status = 1;
   const char* verdict = "FAIL";
-  if (misses == 0 && safe_commands.load() == 0 && match && stacks_ok && tick_ok) {
+  if (misses == 0 && cj.safe_commands() == 0 && match && p.closest_to_limit() > Scalar(0) && stacks_ok && tick_ok) {
     status = 0;
     verdict = "PASS";
-  } else if (misses > 0 && safe_applied && plant_ok && stacks_ok && tick_ok) {
+  } else if (misses > 0 && safe_applied && returned && plant_ok && stacks_ok && tick_ok) {
     status = 2;
     verdict = "DEADLINE-MISSES";
   }
@@ -387,8 +443,8 @@ int controller_main() {  // the image's entry, called by Reset_Handler (startup.
   calibrate();
   read_arguments();
   const auto setup = nps_setup<Scalar>();
-  plant = new (plant_storage) Plant(setup);
-  controller = new (controller_storage) Controller(setup);
+  plant = new (plant_storage) Plant(setup, nps_drives<Scalar>());
+  controller = new (controller_storage) Controller(setup, nps_drives<Scalar>());
   sensed = new (sensed_storage) Mailbox<Sample<Scalar, joints>>();
   commanded = new (commanded_storage) Mailbox<Command<Scalar, joints>>();
   plant->start(*sensed);

@@ -20,19 +20,20 @@ template <class Scalar>
 Run<Scalar> run() {
   using namespace spart::embedded;
   const auto setup = nps_setup<Scalar>();
-  static PlantJob<Scalar, 4> plant(setup);  // static: a few kB each, as in the images
-  static ControllerJob<Scalar, 4> controller(setup);
-  Mailbox<Sample<Scalar, 4>> sensed;
-  Mailbox<Command<Scalar, 4>> commanded;
+  static PlantJob<Scalar, 4> plant(setup, nps_drives<Scalar>());  // static: a few kB each, as in the images
+  static ControllerJob<Scalar, 4> controller(setup, nps_drives<Scalar>());
+  static Mailbox<Sample<Scalar, 4>> sensed;
+  static Mailbox<Command<Scalar, 4>> commanded;
   Run<Scalar> r;
   plant.start(sensed);
   for (std::uint32_t tick = 0; tick <= run_ms; ++tick) {
-    if (tick > 0) r.ok = plant.run(sensed, commanded) && r.ok;
+    if (tick > 0) r.ok = plant.run(sensed, commanded, tick) && r.ok;
     if (tick % control_period_ms == 0 && tick < run_ms) {
-      r.ok = controller.compute(sensed, tick) == ControlResult::ok && r.ok;
-      commanded.publish(controller.command());
+      const ControlResult result = controller.compute(sensed, tick);
+      r.ok = controller.hand_over(result, true, commanded) && r.ok;
     }
   }
+  r.ok = r.ok && plant.safe_episodes() == 0;
   auto& c = controller.controller();
   c.sense(plant.state());
   r.outcome = outcome(plant.state(), c.end_effector(), c.max_path_error());
