@@ -69,17 +69,50 @@ SPART_ALWAYS_INLINE bool is_finite(const Scalar& x) noexcept {
 }
 
 /// Whether a dense product of (6 + n)-sized matrices takes Eigen's blocked product: for fixed
-/// sizes with SIMD, where its workspace is on the stack. Otherwise the coefficient-based
-/// (lazy) product: for runtime sizes the blocked one would take its workspace from the heap,
-/// and its code refers to malloc even for fixed sizes (a link error in an image without a heap,
-/// Cortex-M); without SIMD it would not be faster (docs/performance.md).
+/// sizes with SIMD, where its workspace is on the stack. Not for runtime sizes, where it would
+/// take its workspace from the heap for a large model (dense_product), nor without SIMD, where
+/// it would not be faster and its code refers to malloc even for fixed sizes (a link error in
+/// an image without a heap, Cortex-M; docs/performance.md).
 #ifdef EIGEN_VECTORIZE
-template <int N>
-inline constexpr bool blocked_products = N != Dynamic;
+inline constexpr bool vectorized = true;
 #else
-template <int N>
-inline constexpr bool blocked_products = false;
+inline constexpr bool vectorized = false;
 #endif
+template <int N>
+inline constexpr bool blocked_products = vectorized && N != Dynamic;
+
+/// How dense_product writes its result.
+enum class Product { assign, add, assign_negated };
+
+/// dst = A B (dst += A B, dst = -A B) for the dense (6 + n)-sized products of the derivatives and
+/// the linearization: Eigen's blocked product where blocked_products<N> and N >= MinBlocked;
+/// for runtime sizes with SIMD one matrix-vector product per column of B (vectorized down A's
+/// columns; it needs no workspace, where the blocked product would take one from the stack or,
+/// for a large model, the heap); else the coefficient-based product.
+template <int N, int MinBlocked = 0, class DA, class DB, class DD>
+void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst, Product mode) noexcept {
+  if constexpr ((blocked_products<N> && N >= MinBlocked) || (N == Dynamic && vectorized)) {
+    // the sign goes on A, where Eigen folds it into the product's factor (a negated product
+    // would be evaluated into a temporary first)
+    const auto run = [&B, &dst](const auto& lhs, bool add) {
+      if constexpr (blocked_products<N> && N >= MinBlocked) {
+        if (add) dst.noalias() += lhs * B;
+        else dst.noalias() = lhs * B;
+      } else {
+        for (Eigen::Index c = 0; c < B.cols(); ++c) {
+          if (add) dst.col(c).noalias() += lhs * B.col(c);
+          else dst.col(c).noalias() = lhs * B.col(c);
+        }
+      }
+    };
+    if (mode == Product::assign_negated) run(-A, false);
+    else run(A, mode == Product::add);
+  } else {  // coefficient-based: each coefficient a dot product, negated as it is written
+    if (mode == Product::assign) dst.noalias() = A.lazyProduct(B);
+    else if (mode == Product::add) dst.noalias() += A.lazyProduct(B);
+    else dst.noalias() = -A.lazyProduct(B);
+  }
+}
 
 template <class T, int Size>
 void resize_if_dynamic(Array<T, Size>& a, int n) {

@@ -38,13 +38,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   Matrix6<Scalar> W0;
   ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
   ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-  if constexpr (detail::blocked_products<N>) {
-    dudot_dq.noalias() = (-dudot_dtau) * work.dtau_dq;  // (the sign folds into the product)
-    dudot_du.noalias() = (-dudot_dtau) * work.dtau_du;
-  } else {
-    dudot_dq.noalias() = -dudot_dtau.lazyProduct(work.dtau_dq);
-    dudot_du.noalias() = -dudot_dtau.lazyProduct(work.dtau_du);
-  }
+  detail::dense_product<N>(dudot_dtau, work.dtau_dq, dudot_dq, detail::Product::assign_negated);
+  detail::dense_product<N>(dudot_dtau, work.dtau_du, dudot_du, detail::Product::assign_negated);
   return ok;
 }
 

@@ -96,15 +96,11 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
   w.rate.base_acceleration = w.derivatives.udot.template head<6>();
   w.rate.joint_accelerations = w.derivatives.udot.tail(n);
   stage_tangent(s.base_attitude, w, n);
-  // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n): blocked from n = 7 on; below, the
-  // coefficient-based product is as fast or faster (docs/performance.md, "linearize_rk4").
-  if constexpr (detail::blocked_products<N> && N >= 7) {
-    w.acceleration_k.noalias() = w.dudot_dq * w.configuration_s;
-    w.acceleration_k.noalias() += w.dudot_du * w.velocity_s;
-  } else {
-    w.acceleration_k.noalias() = w.dudot_dq.lazyProduct(w.configuration_s);
-    w.acceleration_k.noalias() += w.dudot_du.lazyProduct(w.velocity_s);
-  }
+  // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n): blocked from n = 7 on for fixed
+  // sizes; below, the coefficient-based product is as fast or faster (docs/performance.md,
+  // "linearize_rk4")
+  detail::dense_product<N, 7>(w.dudot_dq, w.configuration_s, w.acceleration_k, detail::Product::assign);
+  detail::dense_product<N, 7>(w.dudot_du, w.velocity_s, w.acceleration_k, detail::Product::add);
   w.acceleration_k.rightCols(6 + n) += w.dudot_dtau;
   const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
   w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right_matrix(omega)).lazyProduct(w.quaternion_s);
