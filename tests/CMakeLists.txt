@@ -340,6 +340,9 @@ if(TARGET spart_cli)
   set_source_files_properties(cli/program_path.cpp PROPERTIES COMPILE_DEFINITIONS "SPART_CLI=\"$<TARGET_FILE:spart_cli>\"")
   target_compile_definitions(spart_cli_test PRIVATE SPART_PACKAGE_VERSION="${PROJECT_VERSION}"
     $<$<TARGET_EXISTS:spart_bench>:SPART_HAVE_BENCH>)
+  if(7 IN_LIST SPART_BENCH_CHAIN_SIZES AND 7 IN_LIST SPART_BENCH_FLOAT_CHAIN_SIZES)  # src/bench's cache
+    target_compile_definitions(spart_cli_test PRIVATE SPART_BENCH_HAS_FIXED_CHAIN7)
+  endif()
   add_dependencies(spart_cli_test spart_cli)
   gtest_discover_tests(spart_cli_test DISCOVERY_TIMEOUT 60)
 endif()

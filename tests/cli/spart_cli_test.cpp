@@ -583,6 +583,14 @@ TEST(SpartBench, CsvAndErrors) {
   const ProgramRun missing = spart("bench --model /no/such.urdf --no-sweep");
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.err.find("/no/such.urdf"), std::string::npos) << missing.err;
+#ifdef SPART_BENCH_HAS_FIXED_CHAIN7
+  // the release build times chain7 at both sizes in one run (docs/performance.md), in both scalars
+  const ProgramRun both = spart("bench --no-pinocchio -q --filter '^chain7/fd_derivatives/' --min-time 0.001 --rounds 1 --csv");
+  ASSERT_EQ(both.status, 0) << both.err;
+  for (const char* row : {"\nchain7,7,fd_derivatives,double,fixed,spart,", "\nchain7,7,fd_derivatives,double,dynamic,spart,",
+                          "\nchain7,7,fd_derivatives,float,fixed,spart,", "\nchain7,7,fd_derivatives,float,dynamic,spart,"})
+    EXPECT_NE(both.out.find(row), std::string::npos) << row << " in\n" << both.out;
+#endif
 }
 #endif
 
