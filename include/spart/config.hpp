@@ -86,30 +86,34 @@ enum class Product { assign, add, assign_negated };
 
 /// dst = A B (dst += A B, dst = -A B) for the dense (6 + n)-sized products of the derivatives and
 /// the linearization: Eigen's blocked product where blocked_products<N> and N >= MinBlocked;
-/// for runtime sizes with SIMD one matrix-vector product per column of B (vectorized down A's
-/// columns; it needs no workspace, where the blocked product would take one from the stack or,
-/// for a large model, the heap); else the coefficient-based product.
-template <int N, int MinBlocked = 0, class DA, class DB, class DD>
-void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst, Product mode) noexcept {
-  if constexpr ((blocked_products<N> && N >= MinBlocked) || (N == Dynamic && vectorized)) {
+/// for runtime sizes with SIMD, into a column-major dst with contiguous columns, one
+/// matrix-vector product per column of B (vectorized down A's columns, written in place: no
+/// workspace, where the blocked product would take one from the stack or, for a large model,
+/// the heap); else the coefficient-based product.
+template <int N, Product Mode, int MinBlocked = 0, class DA, class DB, class DD>
+void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst) noexcept {
+  using Dst = Plain<DD>;
+  constexpr bool blocked = blocked_products<N> && N >= MinBlocked;
+  constexpr bool by_columns = !blocked && N == Dynamic && vectorized && !Dst::IsRowMajor && Dst::InnerStrideAtCompileTime == 1;
+  if constexpr (blocked || by_columns) {
     // the sign goes on A, where Eigen folds it into the product's factor (a negated product
     // would be evaluated into a temporary first)
-    const auto run = [&B, &dst](const auto& lhs, bool add) {
-      if constexpr (blocked_products<N> && N >= MinBlocked) {
-        if (add) dst.noalias() += lhs * B;
+    const auto run = [&B, &dst](const auto& lhs) {
+      if constexpr (blocked) {
+        if constexpr (Mode == Product::add) dst.noalias() += lhs * B;
         else dst.noalias() = lhs * B;
       } else {
         for (Eigen::Index c = 0; c < B.cols(); ++c) {
-          if (add) dst.col(c).noalias() += lhs * B.col(c);
+          if constexpr (Mode == Product::add) dst.col(c).noalias() += lhs * B.col(c);
           else dst.col(c).noalias() = lhs * B.col(c);
         }
       }
     };
-    if (mode == Product::assign_negated) run(-A, false);
-    else run(A, mode == Product::add);
+    if constexpr (Mode == Product::assign_negated) run(-A);
+    else run(A);
   } else {  // coefficient-based: each coefficient a dot product, negated as it is written
-    if (mode == Product::assign) dst.noalias() = A.lazyProduct(B);
-    else if (mode == Product::add) dst.noalias() += A.lazyProduct(B);
+    if constexpr (Mode == Product::assign) dst.noalias() = A.lazyProduct(B);
+    else if constexpr (Mode == Product::add) dst.noalias() += A.lazyProduct(B);
     else dst.noalias() = -A.lazyProduct(B);
   }
 }

@@ -38,8 +38,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   Matrix6<Scalar> W0;
   ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
   ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-  detail::dense_product<N>(dudot_dtau, work.dtau_dq, dudot_dq, detail::Product::assign_negated);
-  detail::dense_product<N>(dudot_dtau, work.dtau_du, dudot_du, detail::Product::assign_negated);
+  detail::dense_product<N, detail::Product::assign_negated>(dudot_dtau, work.dtau_dq, dudot_dq);
+  detail::dense_product<N, detail::Product::assign_negated>(dudot_dtau, work.dtau_du, dudot_du);
   return ok;
 }
 

@@ -99,8 +99,8 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
   // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n): blocked from n = 7 on for fixed
   // sizes; below, the coefficient-based product is as fast or faster (docs/performance.md,
   // "linearize_rk4")
-  detail::dense_product<N, 7>(w.dudot_dq, w.configuration_s, w.acceleration_k, detail::Product::assign);
-  detail::dense_product<N, 7>(w.dudot_du, w.velocity_s, w.acceleration_k, detail::Product::add);
+  detail::dense_product<N, detail::Product::assign, 7>(w.dudot_dq, w.configuration_s, w.acceleration_k);
+  detail::dense_product<N, detail::Product::add, 7>(w.dudot_du, w.velocity_s, w.acceleration_k);
   w.acceleration_k.rightCols(6 + n) += w.dudot_dtau;
   const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
   w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right_matrix(omega)).lazyProduct(w.quaternion_s);
