@@ -110,12 +110,17 @@ struct Drives {
   SafePolicy policy = SafePolicy::joint_damping;
 };
 
+/// Set-points within the drives' torque limits (N m).
+template <class Scalar, int N>
+VectorN<Scalar, N> saturated(const Drives<Scalar, N>& drives, const VectorN<Scalar, N>& tau) noexcept {
+  return tau.cwiseMin(drives.torque_limit).cwiseMax(-drives.torque_limit);
+}
+
 /// The drives' safe command at the given joint rates (N m).
 template <class Scalar, int N>
 VectorN<Scalar, N> safe_torques(const Drives<Scalar, N>& drives, const VectorN<Scalar, N>& rates) noexcept {
   if (drives.policy == SafePolicy::zero_torque) return VectorN<Scalar, N>::Zero();
-  const VectorN<Scalar, N> tau = -drives.damping.cwiseProduct(rates);
-  return tau.cwiseMin(drives.torque_limit).cwiseMax(-drives.torque_limit);
+  return saturated(drives, VectorN<Scalar, N>(-drives.damping.cwiseProduct(rates)));
 }
 
 /// The NPS arm's drives: limits about twice the largest torques of the maneuver (6.9, 5.5, 3.2
@@ -241,8 +246,7 @@ class PlantJob {
 
   void apply(const VectorN<Scalar, N>& torques) noexcept {
     const VectorN<Scalar, N> before = torques_;
-    torques_ = torques;
-    saturate();
+    torques_ = saturated(drives_, torques);
     if (!safe_) return;
     safe_ = false;
     ++returns_;
@@ -256,8 +260,6 @@ class PlantJob {
       if (ratio > largest_energy_ratio_) largest_energy_ratio_ = ratio;
     }
   }
-
-  void saturate() noexcept { torques_ = torques_.cwiseMin(drives_.torque_limit).cwiseMax(-drives_.torque_limit); }
 
   void note_limits() noexcept {
     const VectorN<Scalar, N>& q = plant_.state().joint_positions;

@@ -345,7 +345,8 @@ TEST(FlightLoop, RejoinStartsAtTheMeasuredStateAndEndsOnTheTask) {
   EXPECT_LT((v - de).norm(), 1e-15);
   const double h = 1e-6;
   offset(r, 1.0 + h, p2, v2);
-  EXPECT_LT(((v2 - v) / h - dde).norm(), 1e-3) << "the acceleration at the start";
+  // forward difference: h/2 times the jerk (a few m/s^3 for this blend) plus rounding ~1e-11
+  EXPECT_LT(((v2 - v) / h - dde).norm(), 1e-4) << "the acceleration at the start";
   const double end = r.end();
   EXPECT_NEAR(end - 1.0, r.window(), 1e-15);
   offset(r, end - h, p, v);
