@@ -12,6 +12,8 @@ namespace {
 
 using DynData = DynamicsData<double, Dynamic, Dynamic>;
 using DerivData = DerivativesData<double, Dynamic, Dynamic>;
+/// Every applied force fixed in its body (tau0's force in the base's frame).
+constexpr ForceFrames kBodyFixed{ForceFrame::body, ForceFrame::body};
 
 /// The configuration moved by delta = [dtheta; dr0; dqm] in the tangent coordinates.
 struct Configuration {
@@ -177,6 +179,41 @@ TEST(ForwardDynamicsDerivatives, AgainstFiniteDifferences) {
     EXPECT_LT(max_abs(d.du - du) / std::max(1.0, max_abs(du)), kForwardFiniteDifferenceRel) << dc.label;
     EXPECT_LT(max_abs(d.dtau - dtau) / std::max(1.0, max_abs(dtau)), kForwardFiniteDifferenceRel) << dc.label;
     EXPECT_LT(max_abs(d.udot - udot_at(dc, 0 * u, u, tau)), 1e-12 * std::max(1.0, d.udot.cwiseAbs().maxCoeff())) << dc.label;
+  }
+}
+
+// Free flight does not depend on where the system is, nor on a velocity all its bodies share:
+// the columns of dr0 (dq's 3..5) and of the base's linear velocity (du's 3..5) are zero, exactly
+// in the derivatives (forward_dynamics_derivatives and the linearization skip them) and to the
+// finite-difference tolerance above in the differences (loads fixed in the inertial frame and
+// in the bodies alike).
+TEST(Derivatives, TranslationAndCommonVelocityColumnsAreZero) {
+  for (const ForceFrames frames : {ForceFrames{}, kBodyFixed}) {
+    for (const DynamicsCase& dc : dynamics_cases()) {
+      const IdDerivatives id = id_derivatives(dc, frames);
+      const FdDerivatives fd = fd_derivatives(dc, frames);
+      const Motion motion{dc.model, dc.state};
+      const Eigen::VectorXd u = motion.qdot(), udot = motion.qddot(), tau = generalized_forces(dc.state);
+      const Eigen::Index nu = u.size();
+      EXPECT_EQ(max_abs(id.dq.middleCols<3>(3)), 0.0) << dc.label;
+      EXPECT_EQ(max_abs(id.du.middleCols<3>(3)), 0.0) << dc.label;
+      EXPECT_EQ(max_abs(fd.dq.middleCols<3>(3)), 0.0) << dc.label;
+      EXPECT_EQ(max_abs(fd.du.middleCols<3>(3)), 0.0) << dc.label;
+      for (Eigen::Index k = 3; k < 6; ++k) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(nu);
+        e(k) = kDifferenceStep;
+        const Eigen::VectorXd dtau_dr = (tau_at(dc, e, u, udot, frames) - tau_at(dc, -e, u, udot, frames)) / (2 * kDifferenceStep);
+        const Eigen::VectorXd dtau_dv =
+            (tau_at(dc, 0 * e, u + e, udot, frames) - tau_at(dc, 0 * e, u - e, udot, frames)) / (2 * kDifferenceStep);
+        const Eigen::VectorXd dudot_dr = (udot_at(dc, e, u, tau, frames) - udot_at(dc, -e, u, tau, frames)) / (2 * kDifferenceStep);
+        const Eigen::VectorXd dudot_dv =
+            (udot_at(dc, 0 * e, u + e, tau, frames) - udot_at(dc, 0 * e, u - e, tau, frames)) / (2 * kDifferenceStep);
+        EXPECT_LT(max_abs(dtau_dr) / std::max(1.0, max_abs(id.dq)), kFiniteDifferenceRel) << dc.label << " column " << k;
+        EXPECT_LT(max_abs(dtau_dv) / std::max(1.0, max_abs(id.du)), kFiniteDifferenceRel) << dc.label << " column " << k;
+        EXPECT_LT(max_abs(dudot_dr) / std::max(1.0, max_abs(fd.dq)), kForwardFiniteDifferenceRel) << dc.label << " column " << k;
+        EXPECT_LT(max_abs(dudot_dv) / std::max(1.0, max_abs(fd.du)), kForwardFiniteDifferenceRel) << dc.label << " column " << k;
+      }
+    }
   }
 }
 
@@ -389,7 +426,6 @@ TEST(ForwardDynamicsDerivatives, FixedSizeEqualsRuntimeSized) {
 
 
 // --- Forces fixed in their bodies ------------------------------------------------------------
-constexpr ForceFrames kBodyFixed{ForceFrame::body, ForceFrame::body};
 
 /// The case's forces read as fixed in their bodies, turned by hand into inertial components at
 /// its configuration (R0 for tau0's force and wF0, R_i for link i's wrench).

@@ -38,8 +38,8 @@ struct DerivativesData {
   /// Inverse dynamics' [tau0; taum] at the state (inverse_dynamics_derivatives) and forward
   /// dynamics' [u0dot; umdot] (forward_dynamics_derivatives).
   JointSpaceVector<Scalar, N> tau, udot;
-  /// forward_dynamics_derivatives: the inverse-dynamics derivatives at udot = FD, and H.
-  JointSpaceMatrix<Scalar, N> dtau_dq, dtau_du, inertia_matrix;
+  /// forward_dynamics_derivatives: the inverse-dynamics derivatives at udot = FD.
+  JointSpaceMatrix<Scalar, N> dtau_dq, dtau_du;
   InverseInertiaData<Scalar, N, NB> inverse_inertia;
 
   /// Fixed sizes: ready to use. Dynamic: empty, construct from the model instead.
@@ -54,7 +54,7 @@ struct DerivativesData {
   void resize(int num_bodies, int num_coordinates) {
     const int nu = 6 + num_coordinates;
     tau.setZero(nu); udot.setZero(nu);
-    dtau_dq.setZero(nu, nu); dtau_du.setZero(nu, nu); inertia_matrix.setZero(nu, nu);
+    dtau_dq.setZero(nu, nu); dtau_du.setZero(nu, nu);
     inverse_inertia.resize(num_bodies, num_coordinates);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(twist, num_bodies);
     detail::resize_if_dynamic<Vector6<Scalar>, NBodies>(twist_rate, num_bodies);

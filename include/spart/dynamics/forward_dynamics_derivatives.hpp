@@ -10,6 +10,21 @@
 namespace spart {
 
 namespace detail {
+/// dudot = -H^-1 dtau for inverse-dynamics derivatives dtau (by q or by u), whose columns of
+/// dr0 and of the base's linear velocity are zero (inverse_dynamics_derivatives): so are dudot's,
+/// and the products run over the other 3 + n columns.
+template <int N, class DI, class DT, class DD>
+void minus_inverse_inertia_times(const DI& Hinv, const DT& dtau, int nq, DD& dudot) noexcept {
+  detail::dense_product<N, detail::Product::assign_negated>(Hinv, dtau.template leftCols<3>(), dudot.template leftCols<3>());
+  dudot.template middleCols<3>(3).setZero();
+  if constexpr (N == Dynamic) {
+    detail::dense_product<N, detail::Product::assign_negated>(Hinv, dtau.rightCols(nq), dudot.rightCols(nq));
+  } else {
+    (void)nq;
+    detail::dense_product<N, detail::Product::assign_negated>(Hinv, dtau.template rightCols<N>(), dudot.template rightCols<N>());
+  }
+}
+
 /// forward_dynamics_derivatives with the forces in inertial components; wrench_frame as for
 /// detail::inverse_dynamics_derivatives.
 template <class Scalar, int N, int NB, class DT0, class DTm, class DF0, class DFm, class DQ, class DU, class DT>
@@ -30,7 +45,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
     ok = forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
   }
   detail::inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), detail::joint_part<N>(work.udot, nq),
-                                       wF0, wFm, wrench_frame, work.dtau_dq, work.dtau_du, work.inertia_matrix);
+                                       wF0, wFm, wrench_frame, work.dtau_dq, work.dtau_du,
+                                       static_cast<JointSpaceMatrix<Scalar, N>*>(nullptr));
   // H^-1 from the articulated inertias forward dynamics left in dyn (inverse dynamics does not
   // touch them): inverse_generalized_inertia without its first pass
   if constexpr (detail::Plain<DT>::RowsAtCompileTime == Dynamic || detail::Plain<DT>::ColsAtCompileTime == Dynamic)
@@ -38,8 +54,8 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   Matrix6<Scalar> W0;
   ok = detail::articulated_base_inverse(kin, dyn, W0) && ok;
   ok = detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, dudot_dtau) && ok;
-  detail::dense_product<N, detail::Product::assign_negated>(dudot_dtau, work.dtau_dq, dudot_dq);
-  detail::dense_product<N, detail::Product::assign_negated>(dudot_dtau, work.dtau_du, dudot_du);
+  detail::minus_inverse_inertia_times<N>(dudot_dtau, work.dtau_dq, nq, dudot_dq);
+  detail::minus_inverse_inertia_times<N>(dudot_dtau, work.dtau_du, nq, dudot_du);
   return ok;
 }
 
@@ -51,10 +67,12 @@ bool forward_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
 /// holds H udot + C u - N^T wF = tau at every state, so at udot = FD:
 /// dudot/dq = -H^-1 dtau/dq, dudot/du = -H^-1 dtau/du and dudot/dtau = H^-1, with H^-1 by
 /// inverse_generalized_inertia's passes on the articulated inertias forward dynamics formed.
+/// dudot_dq's columns of dr0 and dudot_du's of the base's linear velocity are zero: nothing in
+/// free flight depends on where the system is, nor on a velocity all its bodies share.
 /// A floating base (tau0 = 0, not an input) is the same call with tau0 = 0: its dudot/dtaum is
 /// the last n columns of dudot_dtau.
-/// Writes udot into work.udot, the inverse-dynamics derivatives into work.dtau_dq, work.dtau_du
-/// and H into work.inertia_matrix, the twist rates at udot into kin.twist_rate, and into dyn
+/// Writes udot into work.udot, the inverse-dynamics derivatives into work.dtau_dq and
+/// work.dtau_du, the twist rates at udot into kin.twist_rate, and into dyn
 /// forward dynamics' articulated inertias and inverse dynamics' joint wrenches (dyn.wrench).
 /// Needs update_kinematics.
 /// Returns false when forward dynamics or H^-1 fails (a joint that moves no inertia, a

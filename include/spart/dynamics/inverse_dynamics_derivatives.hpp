@@ -58,16 +58,16 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   DynamicsData<Scalar, N, NB>& dyn, DerivativesData<Scalar, N, NB>& work,
                                   const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
-                                  ForceFrame wrench_frame, DQ& dtau_dq, DU& dtau_du, DH& dtau_dudot) noexcept {
+                                  ForceFrame wrench_frame, DQ& dtau_dq, DU& dtau_du, DH* dtau_dudot) noexcept {
   const int nb = model.num_bodies(), nq = model.num_coordinates(), nu = 6 + nq;
   if constexpr (detail::Plain<DQ>::RowsAtCompileTime == Dynamic || detail::Plain<DQ>::ColsAtCompileTime == Dynamic)
     dtau_dq.derived().resize(nu, nu);
   if constexpr (detail::Plain<DU>::RowsAtCompileTime == Dynamic || detail::Plain<DU>::ColsAtCompileTime == Dynamic)
     dtau_du.derived().resize(nu, nu);
   if constexpr (detail::Plain<DH>::RowsAtCompileTime == Dynamic || detail::Plain<DH>::ColsAtCompileTime == Dynamic)
-    dtau_dudot.derived().resize(nu, nu);
-  eigen_assert(dtau_dq.rows() == nu && dtau_dq.cols() == nu && dtau_du.rows() == nu && dtau_du.cols() == nu &&
-               dtau_dudot.rows() == nu && dtau_dudot.cols() == nu);
+    if (dtau_dudot) dtau_dudot->derived().resize(nu, nu);
+  eigen_assert(dtau_dq.rows() == nu && dtau_dq.cols() == nu && dtau_du.rows() == nu && dtau_du.cols() == nu);
+  eigen_assert(!dtau_dudot || (dtau_dudot->rows() == nu && dtau_dudot->cols() == nu));
   eigen_assert(static_cast<int>(work.twist.size()) == nb && work.tau.size() == nu);
   {
     auto taum = detail::joint_part<N>(work.tau, nq);
@@ -149,23 +149,28 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
   }
   // the base's six columns: S0 = diag(R0, 1) about o = r0; a turn dtheta moves the system
   // about r0 (Psi_dot = [0; v0 x w], Psi_ddot = [0; a0 x w], rate column [w0 x w; 2 v0 x w],
-  // w = R0 dtheta), a shift dr0 changes nothing in the system's own frame
+  // w = R0 dtheta), a shift dr0 changes nothing in the system's own frame, nor does a change of
+  // the base's linear velocity (every body's moves by the same vector): the columns of dr0 and
+  // v0 are zero. By x . (a x w) = w . (x x a), a row's entries in the turn's columns are
+  // R0^T times one 3-vector: for row factors (Ms, Bs, Es), dq: Ms_lin x a0 - Es and
+  // du: Ms_ang x w0 + 2 Ms_lin x v0 + Bs.
   const Matrix3<Scalar>& R0 = kin.R[0];
   const Vector3<Scalar> w0 = work.twist[0].template head<3>(), v0 = kin.twist[0].template tail<3>();
   const Vector3<Scalar> a0 = u0dot.template tail<3>();
-  Matrix6<Scalar> S0 = Matrix6<Scalar>::Identity(), psi_dot0 = Matrix6<Scalar>::Zero(), psi_ddot0 = Matrix6<Scalar>::Zero(),
-                  rate0 = Matrix6<Scalar>::Zero();
-  S0.template topLeftCorner<3, 3>() = R0;
-  for (int c = 0; c < 3; ++c) {
-    const Vector3<Scalar> w = R0.col(c);
-    psi_dot0.col(c).template tail<3>() = v0.cross(w);
-    psi_ddot0.col(c).template tail<3>() = a0.cross(w);
-    rate0.col(c).template head<3>() = w0.cross(w);
-    rate0.col(c).template tail<3>() = Scalar(2) * v0.cross(w);
-  }
+  const auto turn_columns = [&](const Vector6<Scalar>& Ms, const Vector3<Scalar>& Bs, const Vector3<Scalar>& Es,
+                                Vector3<Scalar>& by_q, Vector3<Scalar>& by_u) {
+    Vector3<Scalar> g, h, t;
+    detail::assign_cross(g, Ms.template tail<3>(), a0);
+    g -= Es;
+    detail::assign_cross(h, Ms.template head<3>(), w0);
+    detail::assign_cross(t, Ms.template tail<3>(), v0);
+    h += Scalar(2) * t + Bs;
+    by_q.noalias() = R0.transpose() * g;
+    by_u.noalias() = R0.transpose() * h;
+  };
   dtau_dq.setZero();  // entries between joints on different branches stay zero
   dtau_du.setZero();
-  dtau_dudot.setZero();
+  if (dtau_dudot) dtau_dudot->setZero();
   // 4. the entries: rows i against the columns on i's path (and, mirrored in the index pair,
   //    those rows against column i)
   for (int i = 1; i < nb; ++i) {
@@ -186,38 +191,57 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
       dtau_dq(ri, rj) = detail::dot6(Ms, work.twist_rate_by_q[kj]) + Bs.dot(psi_dot.template head<3>()) -
                         Es.dot(s.template head<3>());
       dtau_du(ri, rj) = Scalar(2) * detail::dot6(Ms, psi_dot) + Bs.dot(s.template head<3>());
-      dtau_dudot(ri, rj) = dtau_dudot(rj, ri) = detail::dot6(Ms, s);
+      if (dtau_dudot) (*dtau_dudot)(ri, rj) = (*dtau_dudot)(rj, ri) = detail::dot6(Ms, s);
       if (j != i) {
         dtau_dq(rj, ri) = detail::dot6(s, work.wrench_by_q[k]);
         dtau_du(rj, ri) = detail::dot6(s, work.wrench_by_u[k]);
       }
     }
-    for (int c = 0; c < 6; ++c) {
-      dtau_dq(ri, c) = detail::dot6(Ms, psi_ddot0.col(c)) - (c < 3 ? Es.dot(S0.col(c).template head<3>()) : Scalar(0));
-      dtau_du(ri, c) = detail::dot6(Ms, rate0.col(c)) + Bs.dot(S0.col(c).template head<3>());
-      dtau_dudot(ri, c) = dtau_dudot(c, ri) = detail::dot6(Ms, S0.col(c));
-      dtau_dq(c, ri) = detail::dot6(S0.col(c), work.wrench_by_q[k]);
-      dtau_du(c, ri) = detail::dot6(S0.col(c), work.wrench_by_u[k]);
+    // the base columns of row i, and the base rows of column i: S0^T times the subtree's
+    // wrench changes
+    Vector3<Scalar> by_q, by_u;
+    turn_columns(Ms, Bs, Es, by_q, by_u);
+    dtau_dq.row(ri).template head<3>() = by_q.transpose();
+    dtau_du.row(ri).template head<3>() = by_u.transpose();
+    const Vector6<Scalar>& Fq = work.wrench_by_q[k];
+    const Vector6<Scalar>& Fu = work.wrench_by_u[k];
+    dtau_dq.col(ri).template head<3>().noalias() = R0.transpose() * Fq.template head<3>();
+    dtau_dq.col(ri).template segment<3>(3) = Fq.template tail<3>();
+    dtau_du.col(ri).template head<3>().noalias() = R0.transpose() * Fu.template head<3>();
+    dtau_du.col(ri).template segment<3>(3) = Fu.template tail<3>();
+    if (dtau_dudot) {
+      Vector3<Scalar> turned;
+      turned.noalias() = R0.transpose() * Ms.template head<3>();
+      dtau_dudot->row(ri).template head<3>() = turned.transpose();
+      dtau_dudot->col(ri).template head<3>() = turned;
+      dtau_dudot->row(ri).template segment<3>(3) = Ms.template tail<3>().transpose();
+      dtau_dudot->col(ri).template segment<3>(3) = Ms.template tail<3>();
     }
   }
-  // 5. the base rows against the base columns; the linear rows also turn with the base:
-  //    d(force)/dtheta gains w x F0's force
+  // 5. the base rows against the base columns, row r by the row factors of S0's column r; the
+  //    linear rows also turn with the base: d(force)/dtheta gains w x F0's force
   const detail::SubtreeWrenchRates<Scalar, N, NB> system{work, 0};
-  const Vector3<Scalar> f0 = dyn.wrench[0].template tail<3>();
   for (int r = 0; r < 6; ++r) {
-    Vector6<Scalar> Ms;
-    Vector3<Scalar> Bs, Es;
-    system.row_factors(S0.col(r), Ms, Bs, Es);
-    for (int c = 0; c < 6; ++c) {
-      Scalar q = detail::dot6(Ms, psi_ddot0.col(c));
-      if (c < 3) {
-        q -= Es.dot(S0.col(c).template head<3>());
-        if (r >= 3) q += R0.col(c).cross(f0)(r - 3);
-      }
-      dtau_dq(r, c) = q;
-      dtau_du(r, c) = detail::dot6(Ms, rate0.col(c)) + Bs.dot(S0.col(c).template head<3>());
-      dtau_dudot(r, c) = detail::dot6(Ms, S0.col(c));
+    Vector6<Scalar> s = Vector6<Scalar>::Zero(), Ms;
+    if (r < 3) s.template head<3>() = R0.col(r);
+    else s(r) = Scalar(1);
+    Vector3<Scalar> Bs, Es, by_q, by_u;
+    system.row_factors(s, Ms, Bs, Es);
+    turn_columns(Ms, Bs, Es, by_q, by_u);
+    dtau_dq.row(r).template head<3>() = by_q.transpose();
+    dtau_du.row(r).template head<3>() = by_u.transpose();
+    if (dtau_dudot) {
+      Vector3<Scalar> turned;
+      turned.noalias() = R0.transpose() * Ms.template head<3>();
+      dtau_dudot->row(r).template head<3>() = turned.transpose();
+      dtau_dudot->row(r).template segment<3>(3) = Ms.template tail<3>().transpose();
     }
+  }
+  const Vector3<Scalar> f0 = dyn.wrench[0].template tail<3>();
+  for (int c = 0; c < 3; ++c) {
+    Vector3<Scalar> t;
+    detail::assign_cross(t, R0.col(c), f0);
+    dtau_dq.col(c).template segment<3>(3) += t;
   }
 }
 
@@ -227,7 +251,8 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
 /// [torque, base frame; force, inertial]) with respect to the configuration increment
 /// delta = [dtheta; dr0; dqm] (R0 <- R0 exp([dtheta x]), dtheta in the base frame; r0 <- r0 + dr0;
 /// qm <- qm + dqm), to u = [u0; um] and to udot (= H), each (6 + n) x (6 + n), with the external
-/// wrenches wF0, wFm held fixed in the inertial frame at the centres of mass.
+/// wrenches wF0, wFm held fixed in the inertial frame at the centres of mass. The columns of
+/// dr0 (in dtau_dq) and of the base's linear velocity (in dtau_du) are zero.
 /// In one fixed frame (inertial axes, point o = r0), perturbing coordinate j moves j's subtree
 /// rigidly along its motion vector s_j: in the subtree's own frame the twists change by
 /// Psi_dot_j = t_parent x s_j and the twist rates by Psi_ddot_j + Psi_dot_j x t, so that the
@@ -245,7 +270,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<D0d>& u0dot, const Eigen::MatrixBase<DMd>& umdot,
                                   const Eigen::MatrixBase<DF0>& wF0, const Eigen::MatrixBase<DFm>& wFm,
                                   DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
-  detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, ForceFrame::inertial, dtau_dq, dtau_du, dtau_dudot);
+  detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, ForceFrame::inertial, dtau_dq, dtau_du, &dtau_dudot);
 }
 
 /// inverse_dynamics_derivatives with the applied forces in the given frames (ForceFrames), as
@@ -262,11 +287,11 @@ void inverse_dynamics_derivatives(const Model<Scalar, N, NB>& model, KinematicsD
                                   const Eigen::MatrixBase<DFm>& wFm, DQ&& dtau_dq, DU&& dtau_du, DH&& dtau_dudot) noexcept {
   if (frames.wrenches == ForceFrame::inertial) {
     detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, wF0, wFm, ForceFrame::inertial, dtau_dq, dtau_du,
-                                         dtau_dudot);
+                                         &dtau_dudot);
   } else {
     detail::inertial_forces(model, kin, dyn, frames, Vector6<Scalar>::Zero(), wF0, wFm);
     detail::inverse_dynamics_derivatives(model, kin, dyn, work, u0dot, umdot, dyn.inertial_base_wrench,
-                                         dyn.inertial_link_wrenches, ForceFrame::body, dtau_dq, dtau_du, dtau_dudot);
+                                         dyn.inertial_link_wrenches, ForceFrame::body, dtau_dq, dtau_du, &dtau_dudot);
   }
   if (frames.base_force == ForceFrame::inertial) return;
   // the force rows of R0^T f: each column turned by R0^T; the turn dtheta adds f_b x e_c
