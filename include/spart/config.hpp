@@ -68,45 +68,47 @@ SPART_ALWAYS_INLINE bool is_finite(const Scalar& x) noexcept {
   return d == d;
 }
 
-/// Whether a dense product of (6 + n)-sized matrices takes Eigen's blocked product: for fixed
-/// sizes with SIMD, where its workspace is on the stack. Not for runtime sizes, where it would
-/// take its workspace from the heap for a large model (dense_product), nor without SIMD, where
-/// it would not be faster and its code refers to malloc even for fixed sizes (a link error in
-/// an image without a heap, Cortex-M; docs/performance.md).
 #ifdef EIGEN_VECTORIZE
 inline constexpr bool vectorized = true;
 #else
 inline constexpr bool vectorized = false;
 #endif
-template <int N>
-inline constexpr bool blocked_products = vectorized && N != Dynamic;
 
 /// How dense_product writes its result.
 enum class Product { assign, add, assign_negated };
 
 /// dst = A B (dst += A B, dst = -A B) for the dense (6 + n)-sized products of the derivatives and
-/// the linearization: Eigen's blocked product where blocked_products<N> and N >= MinBlocked;
-/// for runtime sizes with SIMD, into a column-major dst with contiguous columns, one
-/// matrix-vector product per column of B (vectorized down A's columns, written in place: no
-/// workspace, where the blocked product would take one from the stack or, for a large model,
-/// the heap); else the coefficient-based product.
-template <int N, Product Mode, int MinBlocked = 0, class DA, class DB, class DD>
+/// the linearization, with SIMD one column of dst at a time as a sum of A's columns scaled by
+/// B's entries (vectorized down A's columns):
+///  - fixed sizes from N >= MinColumns on: into a fixed-size column that stays in registers,
+///    then stored once; Eigen's blocked product packs both operands first, which at these sizes
+///    costs as much as the product itself (docs/performance.md, "fd_derivatives"), and its code
+///    refers to malloc even for fixed sizes (a link error in an image without a heap);
+///  - runtime sizes: one matrix-vector product per column into a column-major dst with
+///    contiguous columns, in place (no workspace, where the blocked product would take one from
+///    the heap for a large model);
+/// otherwise (no SIMD, Cortex-M, or small fixed sizes) the coefficient-based product.
+template <int N, Product Mode, int MinColumns = 0, class DA, class DB, class DD>
 void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst) noexcept {
   using Dst = Plain<DD>;
-  constexpr bool blocked = blocked_products<N> && N >= MinBlocked;
-  constexpr bool by_columns = !blocked && N == Dynamic && vectorized && !Dst::IsRowMajor && Dst::InnerStrideAtCompileTime == 1;
-  if constexpr (blocked || by_columns) {
+  constexpr bool fixed_columns = vectorized && N != Dynamic && N >= MinColumns && DA::RowsAtCompileTime != Dynamic;
+  constexpr bool by_columns = !fixed_columns && N == Dynamic && vectorized && !Dst::IsRowMajor && Dst::InnerStrideAtCompileTime == 1;
+  if constexpr (fixed_columns) {
+    using Column = Eigen::Matrix<typename DA::Scalar, DA::RowsAtCompileTime, 1>;
+    for (Eigen::Index c = 0; c < B.cols(); ++c) {
+      Column sum = A.col(0) * B(0, c);
+      for (Eigen::Index k = 1; k < A.cols(); ++k) sum.noalias() += A.col(k) * B(k, c);
+      if constexpr (Mode == Product::assign) dst.col(c) = sum;
+      else if constexpr (Mode == Product::add) dst.col(c) += sum;
+      else dst.col(c) = -sum;
+    }
+  } else if constexpr (by_columns) {
     // the sign goes on A, where Eigen folds it into the product's factor (a negated product
     // would be evaluated into a temporary first)
     const auto run = [&B, &dst](const auto& lhs) {
-      if constexpr (blocked) {
-        if constexpr (Mode == Product::add) dst.noalias() += lhs * B;
-        else dst.noalias() = lhs * B;
-      } else {
-        for (Eigen::Index c = 0; c < B.cols(); ++c) {
-          if constexpr (Mode == Product::add) dst.col(c).noalias() += lhs * B.col(c);
-          else dst.col(c).noalias() = lhs * B.col(c);
-        }
+      for (Eigen::Index c = 0; c < B.cols(); ++c) {
+        if constexpr (Mode == Product::add) dst.col(c).noalias() += lhs * B.col(c);
+        else dst.col(c).noalias() = lhs * B.col(c);
       }
     };
     if constexpr (Mode == Product::assign_negated) run(-A);

@@ -126,7 +126,7 @@ SPART_NEVER_INLINE void inverse_inertia_by_columns(const Model<Scalar, N, NB>& m
 }  // namespace detail
 
 namespace detail {
-/// inverse_generalized_inertia's passes 2 and 3 (and the mirror), given the articulated
+/// inverse_generalized_inertia's passes 2 and 3, given the articulated
 /// inertias, psi_i, d_i and p_i in dyn (from articulated_inertias or forward_dynamics, which
 /// leave the same numbers) and the inverse W0 of the base block. Returns whether H^-1 is finite.
 template <class Scalar, int N, int NB, class Derived>
@@ -143,6 +143,8 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
   }
   if (!body_order) {
     detail::inverse_inertia_by_columns(model, kin, dyn, W0, Hinv);
+    for (int c = 1; c < nu; ++c)
+      for (int r = 0; r < c; ++r) Hinv(r, c) = Hinv(c, r);
   } else {
     // first_i: H^-1's first column that body i's passes touch (its own coordinate's, or that of
     // the next coordinate in body order): no force on a coordinate before it acts in its subtree
@@ -186,6 +188,7 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
       Vector6<Scalar> x;
       x.noalias() = W0 * g;
       Hinv.row(6 + c).template head<6>() = -x.transpose();
+      Hinv.col(6 + c).template head<6>() = -x;
     }
     Hinv.template topLeftCorner<6, 6>() = W0;
     // 3. outward: A_0 = P0 (base rows), then each joint's entries on and below the diagonal
@@ -209,7 +212,7 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
         for (int c = first; c < nu; ++c) {
           Vector6<Scalar> a = shift_twist(Ap.col(c), to_child);
           const Scalar h = Hinv(c, first) - detail::dot6(psi, a) * inverse_d;
-          Hinv(c, first) = h;
+          Hinv(c, first) = Hinv(first, c) = h;
           A.col(c) = a + p * h;
         }
       } else {
@@ -217,8 +220,6 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
       }
     }
   }
-  for (int c = 1; c < nu; ++c)
-    for (int r = 0; r < c; ++r) Hinv(r, c) = Hinv(c, r);
   return Hinv.allFinite();
 }
 }  // namespace detail
@@ -237,8 +238,8 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
 /// With the coordinates in body order (each body's coordinate after those of the bodies before
 /// it) only the entries on and below the diagonal are formed, each a short product over 6 rows:
 /// O(n^2), like Pinocchio's computeMinverse. Coordinates in any other order take one column at a
-/// time (the same passes per unit force, O(n) each). The lower triangle is mirrored, so the
-/// result is symmetric to the last bit. Fills dyn.articulated, dyn.articulated_motion,
+/// time (the same passes per unit force, O(n) each). Each entry below the diagonal is also
+/// written above it, so the result is symmetric to the last bit. Fills dyn.articulated, dyn.articulated_motion,
 /// dyn.pivot and dyn.motion (and uses dyn.articulated_force and dyn.bias_acceleration as scratch
 /// for coordinates out of body order). Needs forward_kinematics and link_inertias (velocities
 /// are not read). Returns false when a pivot d_i or the base block is not positive (a joint

@@ -96,11 +96,20 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
   w.rate.base_acceleration = w.derivatives.udot.template head<6>();
   w.rate.joint_accelerations = w.derivatives.udot.tail(n);
   stage_tangent(s.base_attitude, w, n);
-  // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n): blocked from n = 7 on for fixed
-  // sizes; below, the coefficient-based product is as fast or faster (docs/performance.md,
-  // "linearize_rk4")
-  detail::dense_product<N, detail::Product::assign, 7>(w.dudot_dq, w.configuration_s, w.acceleration_k);
-  detail::dense_product<N, detail::Product::add, 7>(w.dudot_du, w.velocity_s, w.acceleration_k);
+  // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n), over the turn's and the joints'
+  // rows only: dudot's columns of dr0 and of the base's linear velocity are zero
+  // (forward_dynamics_derivatives). By columns from n = 7 on for fixed sizes; below, the
+  // coefficient-based product is as fast or faster (docs/performance.md, "linearize_rk4")
+  constexpr auto assign = detail::Product::assign, add = detail::Product::add;
+  detail::dense_product<N, assign, 7>(w.dudot_dq.template leftCols<3>(), w.configuration_s.template topRows<3>(), w.acceleration_k);
+  detail::dense_product<N, add, 7>(w.dudot_du.template leftCols<3>(), w.velocity_s.template topRows<3>(), w.acceleration_k);
+  if constexpr (N == Dynamic) {
+    detail::dense_product<N, add, 7>(w.dudot_dq.rightCols(n), w.configuration_s.bottomRows(n), w.acceleration_k);
+    detail::dense_product<N, add, 7>(w.dudot_du.rightCols(n), w.velocity_s.bottomRows(n), w.acceleration_k);
+  } else {
+    detail::dense_product<N, add, 7>(w.dudot_dq.template rightCols<N>(), w.configuration_s.template bottomRows<N>(), w.acceleration_k);
+    detail::dense_product<N, add, 7>(w.dudot_du.template rightCols<N>(), w.velocity_s.template bottomRows<N>(), w.acceleration_k);
+  }
   w.acceleration_k.rightCols(6 + n) += w.dudot_dtau;
   const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
   w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right_matrix(omega)).lazyProduct(w.quaternion_s);
