@@ -86,3 +86,7 @@ endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}" flags)
 target_compile_definitions(spart_bench PRIVATE "SPART_BENCH_FLAGS=\"${flags}\"")
+
+# The derivatives' passes one at a time, for callgrind (scripts/bench-counts).
+add_executable(spart_bench_passes passes.cpp)
+target_link_libraries(spart_bench_passes PRIVATE spart_bench spart_warnings)
