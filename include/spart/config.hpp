@@ -77,42 +77,77 @@ inline constexpr bool vectorized = false;
 /// How dense_product writes its result.
 enum class Product { assign, add, assign_negated };
 
+/// One column of a dense_product over rows [r, r + Rows) and, in the same loop, the Rest rows
+/// after them (both fixed, Rest possibly 0): sums of the column blocks of A scaled by B's
+/// entries, held in registers, written once.
+template <int Rows, int Rest, Product Mode, class DA, class DB, class DD>
+SPART_ALWAYS_INLINE void product_rows(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD& dst, Eigen::Index r,
+                                      Eigen::Index c) noexcept {
+  using Scalar = typename DA::Scalar;
+  Eigen::Matrix<Scalar, Rows, 1> sum = A.template block<Rows, 1>(r, 0) * B(0, c);
+  Eigen::Matrix<Scalar, Rest == 0 ? 1 : Rest, 1> rest;
+  if constexpr (Rest > 0) rest = A.template block<Rest, 1>(r + Rows, 0) * B(0, c);
+  for (Eigen::Index k = 1; k < A.cols(); ++k) {
+    const Scalar b = B(k, c);
+    sum.noalias() += A.template block<Rows, 1>(r, k) * b;
+    if constexpr (Rest > 0) rest.noalias() += A.template block<Rest, 1>(r + Rows, k) * b;
+  }
+  const auto write = [&dst, c](Eigen::Index row, const auto& value) {
+    constexpr int size = std::decay_t<decltype(value)>::RowsAtCompileTime;
+    if constexpr (Mode == Product::assign) dst.template block<size, 1>(row, c) = value;
+    else if constexpr (Mode == Product::add) dst.template block<size, 1>(row, c) += value;
+    else dst.template block<size, 1>(row, c) = -value;
+  };
+  write(r, sum);
+  if constexpr (Rest > 0) write(r + Rows, rest);
+}
+
+/// product_rows over the last rows of a runtime-sized column, from r on: 8 + (rows - r - 8)
+/// rows in one pass when 8 <= rows - r < 16, rows - r when fewer than 8.
+template <Product Mode, class DA, class DB, class DD>
+SPART_ALWAYS_INLINE void product_last_rows(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD& dst, Eigen::Index r,
+                                           Eigen::Index c) noexcept {
+  const Eigen::Index left = A.rows() - r;
+  switch (left) {
+    case 1: product_rows<1, 0, Mode>(A, B, dst, r, c); break;
+    case 2: product_rows<2, 0, Mode>(A, B, dst, r, c); break;
+    case 3: product_rows<3, 0, Mode>(A, B, dst, r, c); break;
+    case 4: product_rows<4, 0, Mode>(A, B, dst, r, c); break;
+    case 5: product_rows<5, 0, Mode>(A, B, dst, r, c); break;
+    case 6: product_rows<6, 0, Mode>(A, B, dst, r, c); break;
+    case 7: product_rows<7, 0, Mode>(A, B, dst, r, c); break;
+    case 8: product_rows<8, 0, Mode>(A, B, dst, r, c); break;
+    case 9: product_rows<8, 1, Mode>(A, B, dst, r, c); break;
+    case 10: product_rows<8, 2, Mode>(A, B, dst, r, c); break;
+    case 11: product_rows<8, 3, Mode>(A, B, dst, r, c); break;
+    case 12: product_rows<8, 4, Mode>(A, B, dst, r, c); break;
+    case 13: product_rows<8, 5, Mode>(A, B, dst, r, c); break;
+    case 14: product_rows<8, 6, Mode>(A, B, dst, r, c); break;
+    case 15: product_rows<8, 7, Mode>(A, B, dst, r, c); break;
+    default: break;  // 0 rows left
+  }
+}
+
 /// dst = A B (dst += A B, dst = -A B) for the dense (6 + n)-sized products of the derivatives and
-/// the linearization, with SIMD one column of dst at a time as a sum of A's columns scaled by
-/// B's entries (vectorized down A's columns):
-///  - fixed sizes from N >= MinColumns on: into a fixed-size column that stays in registers,
-///    then stored once; Eigen's blocked product packs both operands first, which at these sizes
-///    costs as much as the product itself (docs/performance.md, "fd_derivatives"), and its code
-///    refers to malloc even for fixed sizes (a link error in an image without a heap);
-///  - runtime sizes: one matrix-vector product per column into a column-major dst with
-///    contiguous columns, in place (no workspace, where the blocked product would take one from
-///    the heap for a large model);
-/// otherwise (no SIMD, Cortex-M, or small fixed sizes) the coefficient-based product.
+/// the linearization. With SIMD, one column of dst at a time as a sum of A's columns scaled by
+/// B's entries (vectorized down A's columns), accumulated in registers and stored once: at
+/// fixed sizes from N >= MinColumns on, the whole column at once; at runtime sizes, in blocks
+/// of 8 rows and one of the 1 to 15 left. Eigen's blocked product packs both operands first, which at these sizes
+/// costs as much as the product itself (docs/performance.md, "Where the derivatives' time
+/// goes"), takes its workspace from the heap for a large runtime-sized model, and its code
+/// refers to malloc even for fixed sizes (a link error in an image without a heap). Otherwise
+/// (no SIMD, Cortex-M, or small fixed sizes) the coefficient-based product.
 template <int N, Product Mode, int MinColumns = 0, class DA, class DB, class DD>
 void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst) noexcept {
-  using Dst = Plain<DD>;
-  constexpr bool fixed_columns = vectorized && N != Dynamic && N >= MinColumns && DA::RowsAtCompileTime != Dynamic;
-  constexpr bool by_columns = !fixed_columns && N == Dynamic && vectorized && !Dst::IsRowMajor && Dst::InnerStrideAtCompileTime == 1;
-  if constexpr (fixed_columns) {
-    using Column = Eigen::Matrix<typename DA::Scalar, DA::RowsAtCompileTime, 1>;
+  eigen_assert(A.cols() == B.rows() && dst.rows() == A.rows() && dst.cols() == B.cols() && A.cols() > 0);
+  if constexpr (vectorized && N != Dynamic && N >= MinColumns && DA::RowsAtCompileTime != Dynamic) {
+    for (Eigen::Index c = 0; c < B.cols(); ++c) product_rows<DA::RowsAtCompileTime, 0, Mode>(A, B, dst, 0, c);
+  } else if constexpr (vectorized && N == Dynamic) {
     for (Eigen::Index c = 0; c < B.cols(); ++c) {
-      Column sum = A.col(0) * B(0, c);
-      for (Eigen::Index k = 1; k < A.cols(); ++k) sum.noalias() += A.col(k) * B(k, c);
-      if constexpr (Mode == Product::assign) dst.col(c) = sum;
-      else if constexpr (Mode == Product::add) dst.col(c) += sum;
-      else dst.col(c) = -sum;
+      Eigen::Index r = 0;
+      for (; A.rows() - r >= 16; r += 8) product_rows<8, 0, Mode>(A, B, dst, r, c);
+      product_last_rows<Mode>(A, B, dst, r, c);
     }
-  } else if constexpr (by_columns) {
-    // the sign goes on A, where Eigen folds it into the product's factor (a negated product
-    // would be evaluated into a temporary first)
-    const auto run = [&B, &dst](const auto& lhs) {
-      for (Eigen::Index c = 0; c < B.cols(); ++c) {
-        if constexpr (Mode == Product::add) dst.col(c).noalias() += lhs * B.col(c);
-        else dst.col(c).noalias() = lhs * B.col(c);
-      }
-    };
-    if constexpr (Mode == Product::assign_negated) run(-A);
-    else run(A);
   } else {  // coefficient-based: each coefficient a dot product, negated as it is written
     if constexpr (Mode == Product::assign) dst.noalias() = A.lazyProduct(B);
     else if constexpr (Mode == Product::add) dst.noalias() += A.lazyProduct(B);
