@@ -82,12 +82,18 @@ void stage_tangent(const Eigen::Quaternion<Scalar>& q, StepLinearizationData<Sca
   w.configuration_s.bottomRows(n) = w.joints_s;
 }
 
+/// Which of a stage's Jacobian columns can be nonzero: at RK4's first stage (and semi-implicit
+/// Euler's one) the stage's state is x, whose Jacobian is the identity in x's own columns; at
+/// the second, the configuration does not depend on tau yet (it moved by x's velocities only).
+enum class StageColumns { of_x, configuration_without_tau, all };
+
 /// The rate at the stage (forward dynamics and its derivatives) into w.rate, and its Jacobians:
 /// acceleration_k (of udot) and attitude_rate_k (of q' = q (w, 0) / 2).
 template <class Scalar, int N, int NB>
 bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scalar, N>& s,
-                const GeneralizedForces<Scalar, N, NB>& forces, StepLinearizationData<Scalar, N, NB>& w) noexcept {
-  const int n = model.num_coordinates();
+                const GeneralizedForces<Scalar, N, NB>& forces, StepLinearizationData<Scalar, N, NB>& w,
+                StageColumns columns) noexcept {
+  const int n = model.num_coordinates(), nu = 6 + n, nx = 12 + 2 * n;
   update_kinematics(model, w.kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
   const bool ok = forward_dynamics_derivatives(model, w.kin, w.dyn, w.derivatives, forces.frames, forces.base, forces.joints, forces.base_wrench,
                                                forces.link_wrenches, w.dudot_dq, w.dudot_du, w.dudot_dtau);
@@ -95,22 +101,34 @@ bool stage_rate(const Model<Scalar, N, NB>& model, const FloatingBaseState<Scala
   w.rate.joint_rates = s.joint_rates;
   w.rate.base_acceleration = w.derivatives.udot.template head<6>();
   w.rate.joint_accelerations = w.derivatives.udot.tail(n);
-  stage_tangent(s.base_attitude, w, n);
-  // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n), over the turn's and the joints'
-  // rows only: dudot's columns of dr0 and of the base's linear velocity are zero
-  // (forward_dynamics_derivatives). By columns from n = 7 on for fixed sizes; below, the
-  // coefficient-based product is as fast or faster (docs/performance.md, "linearize_rk4")
-  constexpr auto assign = detail::Product::assign, add = detail::Product::add;
-  detail::dense_product<N, assign, 7>(w.dudot_dq.template leftCols<3>(), w.configuration_s.template topRows<3>(), w.acceleration_k);
-  detail::dense_product<N, add, 7>(w.dudot_du.template leftCols<3>(), w.velocity_s.template topRows<3>(), w.acceleration_k);
-  if constexpr (N == Dynamic) {
-    detail::dense_product<N, add, 7>(w.dudot_dq.rightCols(n), w.configuration_s.bottomRows(n), w.acceleration_k);
-    detail::dense_product<N, add, 7>(w.dudot_du.rightCols(n), w.velocity_s.bottomRows(n), w.acceleration_k);
+  if (columns == StageColumns::of_x) {
+    // the configuration's Jacobian is [1 0 0] (its dtheta rows 2 vec(q* q (dtheta, 0) / 2)
+    // exactly 1 up to rounding), the velocity's [0 1 0]
+    w.acceleration_k.leftCols(nu) = w.dudot_dq;
+    w.acceleration_k.middleCols(nu, nu) = w.dudot_du;
+    w.acceleration_k.rightCols(nu) = w.dudot_dtau;
   } else {
-    detail::dense_product<N, add, 7>(w.dudot_dq.template rightCols<N>(), w.configuration_s.template bottomRows<N>(), w.acceleration_k);
-    detail::dense_product<N, add, 7>(w.dudot_du.template rightCols<N>(), w.velocity_s.template bottomRows<N>(), w.acceleration_k);
+    stage_tangent(s.base_attitude, w, n);
+    // The stage's products, (6 + n)^2 by (6 + n) x (18 + 3 n), over the turn's and the joints'
+    // rows only: dudot's columns of dr0 and of the base's linear velocity are zero
+    // (forward_dynamics_derivatives); the configuration's tau columns skipped where they are
+    // zero. By columns from n = 7 on for fixed sizes; below, the coefficient-based product is
+    // as fast or faster (docs/performance.md, "linearize_rk4")
+    constexpr auto assign = detail::Product::assign, add = detail::Product::add;
+    const int configuration_columns = columns == StageColumns::all ? nx + nu : nx;
+    auto acceleration = w.acceleration_k.leftCols(configuration_columns);
+    const auto configuration = w.configuration_s.leftCols(configuration_columns);
+    detail::dense_product<N, assign, 7>(w.dudot_du.template leftCols<3>(), w.velocity_s.template topRows<3>(), w.acceleration_k);
+    detail::dense_product<N, add, 7>(w.dudot_dq.template leftCols<3>(), configuration.template topRows<3>(), acceleration);
+    if constexpr (N == Dynamic) {
+      detail::dense_product<N, add, 7>(w.dudot_du.rightCols(n), w.velocity_s.bottomRows(n), w.acceleration_k);
+      detail::dense_product<N, add, 7>(w.dudot_dq.rightCols(n), configuration.bottomRows(n), acceleration);
+    } else {
+      detail::dense_product<N, add, 7>(w.dudot_du.template rightCols<N>(), w.velocity_s.template bottomRows<N>(), w.acceleration_k);
+      detail::dense_product<N, add, 7>(w.dudot_dq.template rightCols<N>(), configuration.template bottomRows<N>(), acceleration);
+    }
+    w.acceleration_k.rightCols(nu) += w.dudot_dtau;
   }
-  w.acceleration_k.rightCols(6 + n) += w.dudot_dtau;
   const Eigen::Quaternion<Scalar> omega(Scalar(0), s.base_velocity(0), s.base_velocity(1), s.base_velocity(2));
   w.attitude_rate_k.noalias() = (Scalar(0.5) * quaternion_right_matrix(omega)).lazyProduct(w.quaternion_s);
   w.attitude_rate_k.noalias() +=
@@ -174,7 +192,8 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
     w.position_s = w.position_x;
     w.joints_s = w.joints_x;
     w.velocity_s = w.velocity_x;
-    ok = detail::stage_rate(model, x_next, forces, w);
+    ok = detail::stage_rate(model, x_next, forces, w, detail::StageColumns::of_x);
+    detail::stage_tangent(x_next.base_attitude, w, n);  // the configuration rows of A below
     // u+ = u + h udot; then qm+, r0+ with u+; R0+ = R0 exp([h w+ x])
     FloatingBasePlant<Scalar, N, NB>::semi_implicit_euler_update(x_next, w.rate, h);
     const Vector3<Scalar> phi = h * x_next.base_velocity.template head<3>();
@@ -215,7 +234,10 @@ bool linearize_step(const Model<Scalar, N, NB>& model, StepLinearizationData<Sca
       // the previous stage's rate Jacobians: velocity part = that stage's state (kept in velocity_sum's last term)
       detail::advance_jacobian(p, c, w.attitude_rate_k, w.velocity_s, w.acceleration_k, w, n);
     }
-    ok = detail::stage_rate(model, s, forces, w) && ok;
+    const auto columns = stage == 0   ? detail::StageColumns::of_x
+                         : stage == 1 ? detail::StageColumns::configuration_without_tau
+                                      : detail::StageColumns::all;
+    ok = detail::stage_rate(model, s, forces, w, columns) && ok;
     r = w.rate;
     previous_attitude_rate = Integrator::attitude_rate(s.base_attitude, s.base_velocity);
     const Scalar weight = Integrator::stage_weight(stage);
