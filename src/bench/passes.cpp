@@ -33,8 +33,22 @@ struct Passes {
   Eigen::Matrix<double, N, 1> qm = state.qm, um = state.um, taum = state.taum;
   Eigen::Matrix<double, 6, N> wFm = Eigen::Matrix<double, 6, N>::Zero(6, kJoints);
   Matrix6<double> W0;
+  StepLinearizationData<double, N, N> step_work{model};
+  FloatingBaseState<double, N> x{kJoints}, x_next{kJoints};
+  GeneralizedForces<double, N, N> forces{model};
+  Eigen::Matrix<double, state_tangent_size(N), state_tangent_size(N)> A;
+  Eigen::Matrix<double, state_tangent_size(N), add_size(N, 6)> B;
 
   Passes() {
+    x.base_attitude = Eigen::Quaterniond(state.R0);
+    x.base_position = state.r0;
+    x.joint_positions = qm;
+    x.base_velocity = state.u0;
+    x.joint_rates = um;
+    forces.base = tau0;
+    forces.joints = taum;
+    A.setZero(12 + 2 * kJoints, 12 + 2 * kJoints);
+    B.setZero(12 + 2 * kJoints, 6 + kJoints);
     for (JointMatrix* m : {&dudot_dq, &dudot_du, &Hinv, &H}) m->setZero(6 + kJoints, 6 + kJoints);
     kinematics();
     forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, dudot_dq, dudot_du, Hinv);
@@ -69,7 +83,8 @@ struct Passes {
   void whole() { forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, dudot_dq, dudot_du, Hinv); }
   void articulated() { detail::articulated_inertias(model, kin, dyn); }
   void composite() { generalized_inertia(model, kin, dyn, H); }
-  double checksum() const { return dudot_dq(7, 8) + Hinv(3, 3) + H(2, 2) + work.tau(4); }
+  void linearize() { linearize_step(model, step_work, x, 1e-3, forces, StepIntegrator::rk4, x_next, A, B); }
+  double checksum() const { return dudot_dq(7, 8) + Hinv(3, 3) + H(2, 2) + work.tau(4) + A(3, 20) + B(20, 3); }
 };
 
 template <int N>
@@ -93,6 +108,8 @@ constexpr Pass<N> passes[] = {
     {"fd_derivatives", "forward_dynamics_derivatives, the whole call (no update_kinematics)", &Passes<N>::whole},
     {"articulated_inertias", "inverse_generalized_inertia's first pass", &Passes<N>::articulated},
     {"generalized_inertia", "H by the composite-body recursion", &Passes<N>::composite},
+    {"linearize_rk4", "linearize_step of one 1 ms RK4 step (four forward_dynamics_derivatives and the chain rule)",
+     &Passes<N>::linearize},
 };
 
 // One function per pass, out of line: callgrind's count of the loop is the pass's.
