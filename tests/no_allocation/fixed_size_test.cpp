@@ -1,5 +1,5 @@
 // No heap use in any call, fixed-size models in double: the NPS arm, a tree with fixed joints,
-// and a 7-joint arm (from n = 7 the plant step's linearization takes Eigen's blocked product).
+// and a 7-joint arm (from n = 7 the plant step's linearization takes dense_product's columns).
 #include "checks.hpp"
 
 #include <random>

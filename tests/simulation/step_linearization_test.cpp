@@ -181,8 +181,9 @@ TEST(StepLinearization, Rk4KeepsTheMomentaOfAMovingFreeFlight) {
 }
 
 /// The fixed-size instantiation of linearize_step against the runtime-sized one, for RK4: the
-/// same operations, except that from n = 7 the fixed size takes Eigen's blocked product for the
-/// stages' products (another summation order: round-off, 1e-12 of the largest entry).
+/// same operations, except that the stages' products sum in another order at the two sizes
+/// (detail::dense_product: whole columns, or blocks of rows; below n = 7 at fixed size the
+/// coefficient-based product): round-off, 1e-12 of the largest entry.
 template <int N, int NB>
 void expect_fixed_equals_runtime(const Model<double, N, NB>& fixed, unsigned seed) {
   const ModelXd runtime = resize_model<Dynamic, Dynamic>(fixed).value;
