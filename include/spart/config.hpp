@@ -132,14 +132,20 @@ SPART_ALWAYS_INLINE void product_last_rows(const Eigen::MatrixBase<DA>& A, const
 /// the linearization. With SIMD, one column of dst at a time as a sum of A's columns scaled by
 /// B's entries (vectorized down A's columns), accumulated in registers and stored once: at
 /// fixed sizes from N >= MinColumns on, the whole column at once; at runtime sizes, in blocks
-/// of 8 rows and one of the 1 to 15 left. Eigen's blocked product packs both operands first, which at these sizes
-/// costs as much as the product itself (docs/performance.md, "Where the derivatives' time
-/// goes"), takes its workspace from the heap for a large runtime-sized model, and its code
-/// refers to malloc even for fixed sizes (a link error in an image without a heap). Otherwise
-/// (no SIMD, Cortex-M, or small fixed sizes) the coefficient-based product.
+/// of 8 rows and one of the 1 to 15 left. Eigen's blocked product packs both operands first,
+/// which at these sizes costs as much as the product itself (docs/performance.md, "Where the
+/// derivatives' time goes"), takes its workspace from the heap for a large runtime-sized
+/// model, and its code refers to malloc even for fixed sizes (a link error in an image without
+/// a heap). Otherwise (no SIMD, Cortex-M, or small fixed sizes) the coefficient-based product.
+/// An empty inner dimension (the joint columns of a model without joints) gives A B = 0.
 template <int N, Product Mode, int MinColumns = 0, class DA, class DB, class DD>
 void dense_product(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, DD&& dst) noexcept {
-  eigen_assert(A.cols() == B.rows() && dst.rows() == A.rows() && dst.cols() == B.cols() && A.cols() > 0);
+  eigen_assert(A.cols() == B.rows() && dst.rows() == A.rows() && dst.cols() == B.cols());
+  constexpr bool by_columns = vectorized && (N == Dynamic || (N >= MinColumns && DA::RowsAtCompileTime != Dynamic));
+  if (by_columns && A.cols() == 0) {  // product_rows reads A's first column
+    if constexpr (Mode != Product::add) dst.setZero();
+    return;
+  }
   if constexpr (vectorized && N != Dynamic && N >= MinColumns && DA::RowsAtCompileTime != Dynamic) {
     for (Eigen::Index c = 0; c < B.cols(); ++c) product_rows<DA::RowsAtCompileTime, 0, Mode>(A, B, dst, 0, c);
   } else if constexpr (vectorized && N == Dynamic) {

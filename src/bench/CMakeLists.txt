@@ -89,4 +89,4 @@ target_compile_definitions(spart_bench PRIVATE "SPART_BENCH_FLAGS=\"${flags}\"")
 
 # The derivatives' passes one at a time, for callgrind (scripts/bench-counts).
 add_executable(spart_bench_passes passes.cpp)
-target_link_libraries(spart_bench_passes PRIVATE spart_bench spart_warnings)
+target_link_libraries(spart_bench_passes PRIVATE spart_bench benchmark::benchmark spart_warnings)

@@ -5,9 +5,8 @@
 //   spart_bench_passes                         lists the passes
 //   spart_bench_passes fixed|dynamic PASS CALLS   runs one pass CALLS times, on the chain at
 //                                                 fixed size or runtime-sized
-#include "spart/bench/bench.hpp"
-#include "spart/bench/chain.hpp"
-#include "spart/spart.hpp"
+#include "cases.hpp"
+#include "chains.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -18,73 +17,57 @@ namespace {
 using namespace spart;
 constexpr int kJoints = 7;
 
-/// Everything a call of forward_dynamics_derivatives works on, at the bench's state, for the
-/// chain at fixed size (N = 7) or runtime-sized (N = Dynamic).
+/// The passes of forward_dynamics_derivatives (and of H^-1, H, the linearization) on `spart
+/// bench`'s workbench for the chain, at fixed size (N = 7) or runtime-sized (N = Dynamic): the
+/// same model, state, workspaces and outputs as the timed calls. The derivatives' own
+/// workspace (derivatives_work) carries the accelerations and their derivatives between passes.
 template <int N>
 struct Passes {
-  using JointMatrix = Eigen::Matrix<double, add_size(N, 6), add_size(N, 6)>;
-  Model<double, N, N> model = bench::chain_model<double, N>(kJoints);
-  bench::State state = bench::make_state(kJoints, Eigen::Vector3d(0.5 * bench::ChainSpec{}.link_length, 0.0, 0.0));
-  KinematicsData<double, N, N> kin{model};
-  DynamicsData<double, N, N> dyn{model};
-  DerivativesData<double, N, N> work{model};
-  JointMatrix dudot_dq, dudot_du, Hinv, H;
-  Eigen::Matrix<double, 6, 1> tau0 = state.tau0, wF0 = Eigen::Matrix<double, 6, 1>::Zero();  // no loads, as `spart bench`
-  Eigen::Matrix<double, N, 1> qm = state.qm, um = state.um, taum = state.taum;
-  Eigen::Matrix<double, 6, N> wFm = Eigen::Matrix<double, 6, N>::Zero(6, kJoints);
+  using Bench = bench::Workbench<double, N, N>;
+  Bench b{bench::chain_model<double, N>(kJoints), bench::make_state(kJoints, bench::chain_tip())};
+  DerivativesData<double, N, N>& work = b.derivatives_work;
   Matrix6<double> W0;
-  StepLinearizationData<double, N, N> step_work{model};
-  FloatingBaseState<double, N> x{kJoints}, x_next{kJoints};
-  GeneralizedForces<double, N, N> forces{model};
-  Eigen::Matrix<double, state_tangent_size(N), state_tangent_size(N)> A;
-  Eigen::Matrix<double, state_tangent_size(N), add_size(N, 6)> B;
 
   Passes() {
-    x.base_attitude = Eigen::Quaterniond(state.R0);
-    x.base_position = state.r0;
-    x.joint_positions = qm;
-    x.base_velocity = state.u0;
-    x.joint_rates = um;
-    forces.base = tau0;
-    forces.joints = taum;
-    A.setZero(12 + 2 * kJoints, 12 + 2 * kJoints);
-    B.setZero(12 + 2 * kJoints, 6 + kJoints);
-    for (JointMatrix* m : {&dudot_dq, &dudot_du, &Hinv, &H}) m->setZero(6 + kJoints, 6 + kJoints);
     kinematics();
-    forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, dudot_dq, dudot_du, Hinv);
+    whole();
   }
   auto accelerations() { return work.udot.tail(kJoints); }
-  void kinematics() { update_kinematics(model, kin, state.R0, state.r0, qm, state.u0, um); }
+  void kinematics() { update_kinematics(b.model, b.kin, b.R0, b.r0, b.qm, b.u0, b.um); }
   void forward() {
     auto umdot = work.udot.tail(kJoints);
-    forward_dynamics(model, kin, dyn, tau0, taum, wF0, wFm, work.udot.template head<6>(), umdot);
+    forward_dynamics(b.model, b.kin, b.dyn, b.tau0, b.taum, b.wF0, b.wFm, work.udot.template head<6>(), umdot);
   }
   void inverse() {
     auto taum_out = work.tau.tail(kJoints);
-    inverse_dynamics(model, kin, dyn, work.udot.template head<6>(), accelerations(), wF0, wFm, work.tau.template head<6>(),
-                     taum_out);
+    inverse_dynamics(b.model, b.kin, b.dyn, work.udot.template head<6>(), accelerations(), b.wF0, b.wFm,
+                     work.tau.template head<6>(), taum_out);
   }
   void inverse_derivatives() {  // as forward_dynamics_derivatives calls it: without H
-    detail::inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), accelerations(), wF0, wFm,
-                                         ForceFrame::inertial, work.dtau_dq, work.dtau_du, static_cast<JointMatrix*>(nullptr));
+    detail::inverse_dynamics_derivatives(b.model, b.kin, b.dyn, work, work.udot.template head<6>(), accelerations(), b.wF0,
+                                         b.wFm, ForceFrame::inertial, work.dtau_dq, work.dtau_du,
+                                         static_cast<typename Bench::MatrixU*>(nullptr));
   }
   void inverse_derivatives_with_H() {
-    detail::inverse_dynamics_derivatives(model, kin, dyn, work, work.udot.template head<6>(), accelerations(), wF0, wFm,
-                                         ForceFrame::inertial, work.dtau_dq, work.dtau_du, &H);
+    detail::inverse_dynamics_derivatives(b.model, b.kin, b.dyn, work, work.udot.template head<6>(), accelerations(), b.wF0,
+                                         b.wFm, ForceFrame::inertial, work.dtau_dq, work.dtau_du, &b.dtau_dudot);
   }
   void inverse_inertia_passes() {  // after forward dynamics' articulated inertias
-    detail::articulated_base_inverse(kin, dyn, W0);
-    detail::inverse_inertia_from_articulated(model, kin, dyn, work.inverse_inertia, W0, Hinv);
+    detail::articulated_base_inverse(b.kin, b.dyn, W0);
+    detail::inverse_inertia_from_articulated(b.model, b.kin, b.dyn, work.inverse_inertia, W0, b.dudot_dtau);
   }
   void products() {
-    detail::minus_inverse_inertia_times<N>(Hinv, work.dtau_dq, kJoints, dudot_dq);
-    detail::minus_inverse_inertia_times<N>(Hinv, work.dtau_du, kJoints, dudot_du);
+    detail::minus_inverse_inertia_times<N>(b.dudot_dtau, work.dtau_dq, kJoints, b.dudot_dq);
+    detail::minus_inverse_inertia_times<N>(b.dudot_dtau, work.dtau_du, kJoints, b.dudot_du);
   }
-  void whole() { forward_dynamics_derivatives(model, kin, dyn, work, tau0, taum, wF0, wFm, dudot_dq, dudot_du, Hinv); }
-  void articulated() { detail::articulated_inertias(model, kin, dyn); }
-  void composite() { generalized_inertia(model, kin, dyn, H); }
-  void linearize() { linearize_step(model, step_work, x, 1e-3, forces, StepIntegrator::rk4, x_next, A, B); }
-  double checksum() const { return dudot_dq(7, 8) + Hinv(3, 3) + H(2, 2) + work.tau(4) + A(3, 20) + B(20, 3); }
+  void whole() {
+    forward_dynamics_derivatives(b.model, b.kin, b.dyn, work, b.tau0, b.taum, b.wF0, b.wFm, b.dudot_dq, b.dudot_du,
+                                 b.dudot_dtau);
+  }
+  void articulated() { detail::articulated_inertias(b.model, b.kin, b.dyn); }
+  void composite() { generalized_inertia(b.model, b.kin, b.dyn, b.H); }
+  void linearize() { b.linearize_rk4(); }
+  double checksum() const { return b.dudot_dq(7, 8) + b.dudot_dtau(3, 3) + b.H(2, 2) + work.tau(4) + b.A(3, 20) + b.B(20, 3); }
 };
 
 template <int N>

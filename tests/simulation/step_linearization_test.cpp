@@ -89,6 +89,17 @@ TEST(StepLinearization, SemiImplicitEulerAgainstFiniteDifferencesOfTheStep) {
     expect_matches_finite_differences(dc, StepIntegrator::semi_implicit_euler, dc.label + " euler");
 }
 
+// A model without joint coordinates (bodies on fixed joints only, like SPART's
+// Simple_Spacecraft): the stages' products over the joint rows have no inner dimension.
+TEST(StepLinearization, ModelWithoutJointsAgainstFiniteDifferences) {
+  std::mt19937 rng(5);
+  const ModelXd model = random_tree({0, 1}, rng, JointMix::mixed, {1, 2});
+  ASSERT_EQ(model.num_coordinates(), 0);
+  const State s = random_state(rng, 0, model.num_links());
+  for (const StepIntegrator integrator : {StepIntegrator::rk4, StepIntegrator::semi_implicit_euler})
+    expect_matches_finite_differences(model, plant_state(s), plant_forces(model, s), integrator, "no joints");
+}
+
 TEST(StepLinearization, BodyFixedForcesAlongATrajectory) {
   // states along 0.4 s of the plant under base thrust and wrenches fixed in their bodies (each
   // mixture of frames), both integrators: A and B against finite differences of the step with

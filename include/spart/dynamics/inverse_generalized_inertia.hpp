@@ -126,9 +126,9 @@ SPART_NEVER_INLINE void inverse_inertia_by_columns(const Model<Scalar, N, NB>& m
 }  // namespace detail
 
 namespace detail {
-/// inverse_generalized_inertia's passes 2 and 3, given the articulated
-/// inertias, psi_i, d_i and p_i in dyn (from articulated_inertias or forward_dynamics, which
-/// leave the same numbers) and the inverse W0 of the base block. Returns whether H^-1 is finite.
+/// inverse_generalized_inertia's passes 2 and 3, given the articulated inertias, psi_i, d_i
+/// and p_i in dyn (from articulated_inertias or forward_dynamics, which leave the same numbers)
+/// and the inverse W0 of the base block. Returns whether H^-1 is finite.
 template <class Scalar, int N, int NB, class Derived>
 bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const KinematicsData<Scalar, N, NB>& kin,
                                       DynamicsData<Scalar, N, NB>& dyn, InverseInertiaData<Scalar, N, NB>& work,
@@ -239,8 +239,8 @@ bool inverse_inertia_from_articulated(const Model<Scalar, N, NB>& model, const K
 /// it) only the entries on and below the diagonal are formed, each a short product over 6 rows:
 /// O(n^2), like Pinocchio's computeMinverse. Coordinates in any other order take one column at a
 /// time (the same passes per unit force, O(n) each). Each entry below the diagonal is also
-/// written above it, so the result is symmetric to the last bit. Fills dyn.articulated, dyn.articulated_motion,
-/// dyn.pivot and dyn.motion (and uses dyn.articulated_force and dyn.bias_acceleration as scratch
+/// written above it, so the result is symmetric to the last bit. Fills dyn.articulated,
+/// dyn.articulated_motion, dyn.pivot and dyn.motion (and uses dyn.articulated_force and dyn.bias_acceleration as scratch
 /// for coordinates out of body order). Needs forward_kinematics and link_inertias (velocities
 /// are not read). Returns false when a pivot d_i or the base block is not positive (a joint
 /// that moves no inertia) or the result is not finite; Hinv is then unreliable. A Dynamic Hinv
