@@ -21,6 +21,8 @@ option(SPART_BUILD_TOOLS "Build the host tools in src/ (the spart command, spart
 option(SPART_BUILD_IO "Build spart::io when its dependencies are found (always with SPART_BUILD_TOOLS)" ON)
 option(SPART_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; the fuzz preset)" OFF)
 option(SPART_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})
+# The Python extension (src/python, docs/python.md); pyproject.toml turns it on for `pip install .`.
+option(SPART_BUILD_PYTHON "Build the Python extension spart._spart (needs nanobind, spart::io with URDF)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -47,8 +49,11 @@ if(SPART_GCC_FEWER_COLLECTIONS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 set(SPART_EXPORT_TARGETS spart)
-if(SPART_BUILD_TOOLS OR SPART_BUILD_IO)
+if(SPART_BUILD_TOOLS OR SPART_BUILD_IO OR SPART_BUILD_PYTHON)
   add_subdirectory(src)
+endif()
+if(SPART_BUILD_PYTHON)
+  add_subdirectory(src/python)
 endif()
 if(SPART_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -5,6 +5,11 @@ SPART_PACKAGES=(cmake g++ ninja-build libeigen3-dev nlohmann-json3-dev libgtest-
 # scripts/bench: Python's venv and pip for PyPI `pin` (Pinocchio's headers).
 SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
 
+# The Python package (pyproject.toml, docs/python.md): Python's headers, venv and pip.
+SPART_PYTHON_PACKAGES=(python3 python3-dev python3-venv python3-pip)
+# What the package is built and tested with, from PyPI (pyproject.toml names the same ranges).
+SPART_PYTHON_REQUIREMENTS=("nanobind==3.1.*" "scikit-build-core==1.1.*" numpy pytest "pin==${SPART_PIN_VERSION:-4.1.0}")
+
 # The sanitizer build (debug-asan) and the fuzzers (tests/fuzz): clang with libFuzzer and the
 # sanitizer runtimes.
 SPART_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
@@ -115,6 +120,25 @@ spart_build() {
   [ $# -gt 0 ] && targets=(--target "$@")
   cmake --preset "$preset" "${SPART_CMAKE_LAUNCHER[@]}" >/dev/null || { echo "spart: configure ($preset) failed" >&2; return 1; }
   cmake --build --preset "$preset" -j "$(nproc)" "${targets[@]}" || { echo "spart: build ($preset) failed" >&2; return 1; }
+}
+
+# The Python package installed into build/python-venv (made when missing) from this checkout:
+# the build requirements from PyPI once, then `pip install --no-build-isolation .`, which builds
+# the extension in build/python/<wheel tag> (kept between runs, through the compiler cache).
+# SPART_PYTHON picks the interpreter (default python3).
+spart_python_install() {
+  local venv=build/python-venv python=${SPART_PYTHON:-python3}
+  spart_install "${SPART_PYTHON_PACKAGES[@]}"
+  if [ ! -x "$venv/bin/python" ]; then
+    "$python" -m venv "$venv" || { echo "spart: $python -m venv $venv failed" >&2; return 1; }
+  fi
+  if ! "$venv/bin/python" -c "import nanobind, scikit_build_core, numpy, pytest, pinocchio" 2>/dev/null; then
+    echo "spart: installing ${SPART_PYTHON_REQUIREMENTS[*]} into $venv (PyPI)"
+    "$venv/bin/pip" install -q --disable-pip-version-check "${SPART_PYTHON_REQUIREMENTS[@]}" ||
+      { echo "spart: pip install into $venv failed (no access to PyPI?)" >&2; return 1; }
+  fi
+  "$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation . ||
+    { echo "spart: building the Python package failed" >&2; return 1; }
 }
 
 # Run CTest: spart_ctest NAME CTEST-ARGUMENTS... (NAME names the run). In the foreground here;

@@ -1,0 +1,25 @@
+# spart._spart, the Python extension (docs/python.md): nanobind bindings of the headers and of
+# spart::io, for runtime-sized models in double. Built by `pip install .` (pyproject.toml).
+if(NOT TARGET spart_io OR NOT SPART_WITH_URDF)
+  message(FATAL_ERROR "spart: the Python extension needs spart::io with URDF import (Debian: nlohmann-json3-dev liburdfdom-dev libexpat1-dev)")
+endif()
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+if(NOT nanobind_DIR)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+    OUTPUT_VARIABLE nanobind_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+find_package(nanobind 3.1 CONFIG REQUIRED)
+
+# NOMINSIZE: nanobind would compile for size (-Os); the algorithms are the reason for the module.
+nanobind_add_module(_spart NB_STATIC NOMINSIZE NB_SUPPRESS_WARNINGS
+  module.cpp model.cpp kinematics.cpp dynamics.cpp simulation.cpp batch.cpp compat.cpp)
+target_link_libraries(_spart PRIVATE spart::io spart_warnings)
+# Beside an empty package file, so that the stub generator imports it as spart._spart.
+set(stage ${CMAKE_CURRENT_BINARY_DIR}/stage)
+file(WRITE ${stage}/spart/__init__.py "")
+set_target_properties(_spart PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${stage}/spart)
+nanobind_add_stub(_spart_stub MODULE spart._spart OUTPUT ${stage}/spart/_spart.pyi
+  PYTHON_PATH ${stage} MARKER_FILE ${stage}/spart/py.typed DEPENDS _spart)
+
+install(TARGETS _spart LIBRARY DESTINATION spart)
+install(FILES ${stage}/spart/_spart.pyi ${stage}/spart/py.typed DESTINATION spart)

@@ -1,0 +1,213 @@
+// Batched work without Python in the loop: plant rollouts of many initial states, and forward
+// and inverse dynamics over many states, on C++ threads with the GIL released. Each row is
+// computed by one thread alone, start to end, so results do not depend on the thread count.
+#include "common.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+namespace spart::python {
+namespace {
+
+using Index = Eigen::Index;
+
+/// A C-ordered float64 array of the given shape (-1: any), converted once if it is not one.
+struct Block {
+  InArray array;
+  const double* data = nullptr;
+  std::size_t shape[3] = {0, 0, 0};
+};
+Block block(nb::handle h, const char* name, std::initializer_list<long> shape) {
+  Block b;
+  b.array = nb::cast<InArray>(real_array(h, name, true), false);
+  std::string want = "(", got = shape_text(b.array);
+  bool ok = b.array.ndim() == shape.size();
+  std::size_t k = 0;
+  for (long s : shape) {
+    want += (k ? ", " : "") + (s < 0 ? std::string("*") : std::to_string(s));
+    if (ok && s >= 0 && long(b.array.shape(k)) != s) ok = false;
+    if (ok) b.shape[k] = b.array.shape(k);
+    ++k;
+  }
+  want += shape.size() == 1 ? ",)" : ")";
+  if (!ok) throw nb::value_error((std::string(name) + ": expected shape " + want + ", got " + got).c_str());
+  b.data = b.array.data();
+  return b;
+}
+
+/// A new C-ordered array of the given shape.
+template <class T>
+nb::ndarray<nb::numpy, T> new_array(std::initializer_list<std::size_t> shape) {
+  std::size_t size = 1;
+  for (std::size_t s : shape) size *= s;
+  T* v = new T[size]();
+  nb::capsule owner(v, [](void* p) noexcept { delete[] static_cast<T*>(p); });
+  return nb::ndarray<nb::numpy, T>(v, shape, owner);
+}
+
+int thread_count(int threads, Index rows) {
+  if (threads < 0) throw nb::value_error(("threads: expected 0 (one per core) or more, got " + std::to_string(threads)).c_str());
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  const int t = threads == 0 ? cores : threads;
+  return int(std::max<Index>(1, std::min<Index>(t, rows)));
+}
+
+/// work(first, last) over contiguous blocks of rows on `threads` threads, the GIL released.
+/// A failure to start a thread (or to allocate in one) is raised after all have joined.
+template <class F>
+void parallel_rows(Index rows, int threads, F&& work) {
+  std::atomic<bool> failed{false};
+  auto guarded = [&](Index first, Index last) {
+    try {
+      work(first, last);
+    } catch (...) {
+      failed = true;
+    }
+  };
+  {
+    nb::gil_scoped_release release;
+    if (threads <= 1) {
+      guarded(0, rows);
+    } else {
+      std::vector<std::thread> pool;
+      try {
+        for (int t = 0; t < threads; ++t)
+          pool.emplace_back(guarded, rows * t / threads, rows * (t + 1) / threads);
+      } catch (...) {
+        failed = true;
+      }
+      for (std::thread& t : pool) t.join();
+    }
+  }
+  if (failed) throw std::runtime_error("spart: a worker thread could not run (out of memory?)");
+}
+
+}  // namespace
+
+void bind_batch(nb::module_& m) {
+  m.def("rollout", [](const PyModel& model, ArrayLike x0, ArrayLike taum, double h, ArrayLike tau0,
+                      StepIntegrator integrator, int threads) {
+          const int n = model.model().num_coordinates();
+          const Index nx = state_size(n);
+          const Block x = block(x0, "x0", {-1, long(nx)});
+          const Index rows = Index(x.shape[0]);
+          const Block u = block(taum, "taum", {long(rows), -1, long(n)});
+          const Index steps = Index(u.shape[1]);
+          Block b;
+          const bool has_base = !tau0.is_none();
+          if (has_base) b = block(tau0, "tau0", {long(rows), long(steps), 6});
+          if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
+          auto states = new_array<double>({std::size_t(rows), std::size_t(steps + 1), std::size_t(nx)});
+          auto ok = new_array<bool>({std::size_t(rows)});
+          auto failed_step = new_array<std::int64_t>({std::size_t(rows)});
+          double* out = states.data();
+          bool* ok_out = ok.data();
+          std::int64_t* failed_out = failed_step.data();
+          const ModelXd& mdl = model.model();
+          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+            PlantX plant(mdl);
+            ForcesX forces(mdl);
+            StateX s(n);
+            for (Index r = first; r < last; ++r) {
+              double* row = out + r * (steps + 1) * nx;
+              Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
+              state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
+              std::int64_t failed_at = -1;
+              for (Index t = 0; t < steps; ++t) {
+                forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + (r * steps + t) * n, n);
+                if (has_base) forces.base = Eigen::Map<const Vector6<double>>(b.data + (r * steps + t) * 6);
+                const bool step_ok = integrator == StepIntegrator::rk4 ? plant.step(mdl, s, h, forces)
+                                                                       : plant.step_semi_implicit_euler(mdl, s, h, forces);
+                Eigen::Map<Eigen::VectorXd> next(row + (t + 1) * nx, nx);
+                state_to_vector(s, n, next);
+                if (!step_ok || !next.allFinite()) {
+                  failed_at = t;
+                  // the rest of the row is NaN: nothing after a failed step is a state
+                  Eigen::Map<Eigen::VectorXd>(row + (t + 1) * nx, (steps - t) * nx)
+                      .setConstant(std::numeric_limits<double>::quiet_NaN());
+                  break;
+                }
+              }
+              ok_out[r] = failed_at < 0;
+              failed_out[r] = failed_at;
+            }
+          });
+          return nb::make_tuple(states, ok, failed_step);
+        }, "model"_a, "x0"_a, "taum"_a, "h"_a, "tau0"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
+        "threads"_a = 0,
+        "Rollouts of the plant, open loop: from each flat initial state x0[b] (B x (13 + 2 n)) over T steps of h "
+        "seconds with the joint forces taum[b, t] (B x T x n) and base forces tau0[b, t] (B x T x 6, None: zero) "
+        "held over step t. Returns (states (B x (T + 1) x (13 + 2 n), states[b, 0] = x0[b]), ok (B,), failed_step "
+        "(B,): the step at which row b's forward dynamics failed or its state stopped being finite, -1 if none; "
+        "that row is NaN after it, the other rows are not affected). On `threads` C++ threads (0: one per core) "
+        "with the GIL released; the result is the same for any thread count, to the bit.");
+
+  m.def("forward_dynamics_batch", [](const PyModel& model, ArrayLike x, ArrayLike tau, int threads) {
+          const int n = model.model().num_coordinates();
+          const Index nx = state_size(n), nu = 6 + n;
+          const Block xs = block(x, "x", {-1, long(nx)});
+          const Index rows = Index(xs.shape[0]);
+          const Block taus = block(tau, "tau", {long(rows), long(nu)});
+          auto udot = new_array<double>({std::size_t(rows), std::size_t(nu)});
+          auto ok = new_array<bool>({std::size_t(rows)});
+          double* out = udot.data();
+          bool* ok_out = ok.data();
+          const ModelXd& mdl = model.model();
+          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+            KinematicsX kin(mdl);
+            DynamicsX dyn(mdl);
+            StateX s(n);
+            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
+            Eigen::VectorXd a0(6), am(n);
+            for (Index r = first; r < last; ++r) {
+              state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
+              s.base_attitude.normalize();
+              update_kinematics(mdl, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
+              Eigen::Map<const Eigen::VectorXd> t(taus.data + r * nu, nu);
+              ok_out[r] = forward_dynamics(mdl, kin, dyn, t.head<6>(), t.tail(n), Vector6<double>::Zero(), zero, a0, am);
+              Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
+              o << a0, am;
+            }
+          });
+          return nb::make_tuple(udot, ok);
+        }, "model"_a, "x"_a, "tau"_a, "threads"_a = 0,
+        "Forward dynamics of B states: (udot (B x (6 + n)), ok (B,)) for the flat states x (B x (13 + 2 n)) under "
+        "tau = [tau0; taum] (B x (6 + n)); ok[b] False where forward_dynamics failed (its row unreliable). Threads "
+        "as rollout.");
+
+  m.def("inverse_dynamics_batch", [](const PyModel& model, ArrayLike x, ArrayLike udot, int threads) {
+          const int n = model.model().num_coordinates();
+          const Index nx = state_size(n), nu = 6 + n;
+          const Block xs = block(x, "x", {-1, long(nx)});
+          const Index rows = Index(xs.shape[0]);
+          const Block acc = block(udot, "udot", {long(rows), long(nu)});
+          auto tau = new_array<double>({std::size_t(rows), std::size_t(nu)});
+          double* out = tau.data();
+          const ModelXd& mdl = model.model();
+          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+            KinematicsX kin(mdl);
+            DynamicsX dyn(mdl);
+            StateX s(n);
+            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
+            Eigen::VectorXd t0(6), tm(n);
+            for (Index r = first; r < last; ++r) {
+              state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
+              s.base_attitude.normalize();
+              update_kinematics(mdl, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
+              Eigen::Map<const Eigen::VectorXd> a(acc.data + r * nu, nu);
+              inverse_dynamics(mdl, kin, dyn, a.head<6>(), a.tail(n), Vector6<double>::Zero(), zero, t0, tm);
+              Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
+              o << t0, tm;
+            }
+          });
+          return tau;
+        }, "model"_a, "x"_a, "udot"_a, "threads"_a = 0,
+        "Inverse dynamics of B states: tau = [tau0; taum] (B x (6 + n)) for the flat states x (B x (13 + 2 n)) and "
+        "accelerations udot = [u0dot; umdot] (B x (6 + n)). Threads as rollout.");
+}
+
+}  // namespace spart::python

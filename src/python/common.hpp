@@ -1,0 +1,170 @@
+// The Python extension's shared pieces: the bound model and workspace, reading numpy inputs
+// (any layout, checked shapes) and the workspace's result arrays.
+#pragma once
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>  // every translation unit: one caster of std::string
+
+#include "spart/io/robot_json.hpp"
+#include "spart/spart.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace spart::python {
+
+namespace nb = nanobind;
+using namespace nanobind::literals;
+
+using KinematicsX = KinematicsData<double, Dynamic, Dynamic>;
+using DynamicsX = DynamicsData<double, Dynamic, Dynamic>;
+using DerivativesX = DerivativesData<double, Dynamic, Dynamic>;
+using InverseInertiaX = InverseInertiaData<double, Dynamic, Dynamic>;
+using LinearizationX = StepLinearizationData<double, Dynamic, Dynamic>;
+using StateX = FloatingBaseState<double, Dynamic>;
+using ForcesX = GeneralizedForces<double, Dynamic, Dynamic>;
+using PlantX = FloatingBasePlant<double, Dynamic, Dynamic>;
+
+/// spart.Model: a runtime-sized model with its names (and, for a DH arm, its end-effector).
+struct PyModel {
+  io::NamedModel named;
+  Pose<double> end_effector{};  ///< on the last body (identity unless the model says)
+  const ModelXd& model() const noexcept { return named.model; }
+};
+
+/// Errors the package raises: spart.ModelError (a ValueError) for a model that cannot be built,
+/// spart.DynamicsError (an ArithmeticError) for a call whose C++ counterpart returned false.
+struct ModelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct DynamicsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// spart.ModelWarning, the category of the loaders' warnings (set by the module).
+extern PyObject* model_warning;
+/// Issue each loader warning through Python's warnings (an error when the filter says so).
+void warn_all(const std::vector<std::string>& warnings);
+
+// --- inputs -------------------------------------------------------------------------------
+/// An array argument as it arrives (anything numpy.asarray takes; read by input()). Its own
+/// type so that signatures and stubs say numpy.typing.ArrayLike.
+struct ArrayLike {
+  nb::handle h;
+  bool is_none() const { return h.is_none(); }
+  operator nb::handle() const { return h; }
+};
+
+/// Any array-like of real numbers as float64: float64 arrays of any layout are read in place,
+/// anything else (lists, ints, float32) is converted once; complex, object or text refused.
+using InArray = nb::ndarray<const double, nb::device::cpu>;
+using MatrixMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+using VectorMap = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
+
+/// An input argument held while a call reads it: the array and where its values are.
+struct Input {
+  InArray array;
+  const double* data = nullptr;
+  Eigen::Index rows = 0, cols = 0, row_stride = 1, column_stride = 1;
+  /// The values of a vector argument (rows x 1).
+  VectorMap vec() const { return VectorMap(data, rows, Eigen::InnerStride<Eigen::Dynamic>(row_stride)); }
+  MatrixMap map() const { return MatrixMap(data, rows, cols, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(column_stride, row_stride)); }
+};
+/// The argument `name` as a rows x cols matrix, or a ValueError "name: expected shape (r, c),
+/// got (a, b)". A vector (cols = -1) is (rows,) or (rows, 1).
+Input input(nb::handle h, const char* name, Eigen::Index rows, Eigen::Index cols = -1);
+/// h as a float64 numpy array (itself when it is one; c_order: also C-contiguous), or a TypeError
+/// naming the argument when it does not hold real numbers (complex, object, text).
+nb::object real_array(nb::handle h, const char* name, bool c_order);
+/// "(a, b)" of an array's shape.
+std::string shape_text(const InArray& a);
+
+// --- results ------------------------------------------------------------------------------
+/// A result buffer and the read-only numpy array that views it; the buffers outlive the arrays
+/// (they are held by a capsule every array references), so an array kept by the caller stays
+/// valid after its workspace is gone; the next call of the same function overwrites it.
+struct Results;
+using ResultArray = nb::ndarray<nb::numpy, const double>;
+
+/// spart.Data: the workspace of every algorithm for one model's sizes, and its results.
+struct PyData {
+  explicit PyData(const PyModel& m);
+
+  int num_bodies, num_coordinates;
+  KinematicsX kin;
+  DynamicsX dyn;
+  DerivativesX derivatives;
+  InverseInertiaX inverse;
+  LinearizationX linearization;
+  ForcesX forces;                      ///< zero loads, filled per call
+  StateX state, next_state;            ///< a state to linearize at, and the step's end
+  Eigen::Matrix<double, 6, Eigen::Dynamic> zero_link_wrenches;
+  std::shared_ptr<Results> results;
+  // The results' arrays (each a view of a buffer in `results`).
+  nb::object H, C, Hinv, N, Ndot, J0, Jm, J0dot, Jmdot, tau0, taum, u0dot, umdot, fid_u0dot, fid_taum, id_dq, id_du,
+      id_dudot, fd_dq, fd_du, fd_dtau, x_next, A, B;
+
+  /// Refuses a model of other sizes than the workspace's.
+  void check(const PyModel& m) const;
+};
+
+struct Results {
+  Eigen::MatrixXd H, C, Hinv, N, Ndot, J0, Jm, J0dot, Jmdot;
+  Eigen::VectorXd tau0, taum, u0dot, umdot, fid_u0dot, fid_taum;
+  Eigen::MatrixXd id_dq, id_du, id_dudot, fd_dq, fd_du, fd_dtau;
+  Eigen::VectorXd x_next;
+  Eigen::MatrixXd A, B;
+};
+
+/// The flat state of the Python API: [quaternion w, x, y, z (base -> inertial); r0; qm; u0; um],
+/// 13 + 2 n numbers.
+inline Eigen::Index state_size(int n) { return 13 + 2 * Eigen::Index(n); }
+template <class X>
+void state_from_vector(const X& x, int n, StateX& s) {
+  s.base_attitude = Eigen::Quaterniond(x(0), x(1), x(2), x(3));
+  s.base_position = x.template segment<3>(4);
+  s.joint_positions = x.segment(7, n);
+  s.base_velocity = x.template segment<6>(7 + n);
+  s.joint_rates = x.segment(13 + n, n);
+}
+template <class X>
+void state_to_vector(const StateX& s, int n, X&& x) {
+  x(0) = s.base_attitude.w();
+  x(1) = s.base_attitude.x();
+  x(2) = s.base_attitude.y();
+  x(3) = s.base_attitude.z();
+  x.template segment<3>(4) = s.base_position;
+  x.segment(7, n) = s.joint_positions;
+  x.template segment<6>(7 + n) = s.base_velocity;
+  x.segment(13 + n, n) = s.joint_rates;
+}
+
+}  // namespace spart::python
+
+namespace nanobind::detail {
+template <>
+struct type_caster<spart::python::ArrayLike> {
+  NB_TYPE_CASTER(spart::python::ArrayLike, const_name("numpy.typing.ArrayLike"))
+  bool from_python(handle src, uint8_t, cleanup_list*) noexcept {
+    value.h = src;
+    return true;
+  }
+  static handle from_cpp(const spart::python::ArrayLike& a, rv_policy, cleanup_list*) noexcept { return a.h.inc_ref(); }
+};
+}  // namespace nanobind::detail
+
+namespace spart::python {
+
+// Module parts (one translation unit each).
+void bind_model(nb::module_& m);
+void bind_data_views(nb::class_<PyData>& data);  ///< the kinematic quantities of spart.Data
+void bind_kinematics(nb::module_& m);
+void bind_dynamics(nb::module_& m);
+void bind_simulation(nb::module_& m);
+void bind_batch(nb::module_& m);
+void bind_compat(nb::module_& m);
+
+}  // namespace spart::python

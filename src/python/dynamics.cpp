@@ -1,0 +1,160 @@
+// Dynamics from Python: H, C, inverse dynamics (flying and floating base), forward dynamics,
+// H^-1, and the derivatives of inverse and forward dynamics; the force frames.
+#include "common.hpp"
+
+namespace spart::python {
+namespace {
+
+/// The external wrenches of a call: wF0 (6) and wFm (6 x num_links), None for zero.
+struct Wrenches {
+  Input base, links;
+  bool has_base = false, has_links = false;
+  Wrenches(const PyData& w, ArrayLike wF0, ArrayLike wFm) {
+    if (!wF0.is_none()) {
+      base = input(wF0, "wF0", 6);
+      has_base = true;
+    }
+    if (!wFm.is_none()) {
+      links = input(wFm, "wFm", 6, w.num_bodies - 1);
+      has_links = true;
+    }
+  }
+  /// f(wF0, wFm) with zero for what was not given.
+  template <class F>
+  decltype(auto) with(const PyData& w, F&& f) const {
+    static const Vector6<double> zero = Vector6<double>::Zero();
+    if (has_base && has_links) return f(base.vec(), links.map());
+    if (has_base) return f(base.vec(), w.zero_link_wrenches);
+    if (has_links) return f(zero, links.map());
+    return f(zero, w.zero_link_wrenches);
+  }
+};
+
+void require(bool ok, const char* what) {
+  if (!ok)
+    throw DynamicsError(std::string(what) +
+                        " failed: a non-finite input, or a joint whose subtree moves no inertia (a singular H); "
+                        "its outputs are unreliable");
+}
+
+}  // namespace
+
+void bind_dynamics(nb::module_& m) {
+  nb::enum_<ForceFrame>(m, "ForceFrame", "Where the components of an applied force are fixed.")
+      .value("inertial", ForceFrame::inertial, "In the inertial frame: the force keeps its direction as the body turns.")
+      .value("body", ForceFrame::body, "In the CoM frame of the body it acts on: it turns with the body (thrusters).");
+  nb::class_<ForceFrames>(m, "ForceFrames",
+                          "The frames of the applied forces: base_force for the force part of tau0 (its torque is in "
+                          "the base frame either way), wrenches for wF0 and wFm. Default: all inertial.")
+      .def(nb::init<>())
+      .def("__init__", [](ForceFrames* f, ForceFrame base_force, ForceFrame wrenches) { new (f) ForceFrames{base_force, wrenches}; },
+           "base_force"_a = ForceFrame::inertial, "wrenches"_a = ForceFrame::inertial)
+      .def_rw("base_force", &ForceFrames::base_force)
+      .def_rw("wrenches", &ForceFrames::wrenches)
+      .def("__repr__", [](const ForceFrames& f) {
+        auto name = [](ForceFrame x) { return x == ForceFrame::body ? "body" : "inertial"; };
+        return std::string("spart.ForceFrames(base_force=") + name(f.base_force) + ", wrenches=" + name(f.wrenches) + ")";
+      });
+
+  m.def("generalized_inertia", [](const PyModel& model, PyData& w) {
+          w.check(model);
+          generalized_inertia(model.model(), w.kin, w.dyn, w.results->H);
+          return w.H;
+        }, "model"_a, "data"_a,
+        "H ((6 + n) x (6 + n)), the generalized inertia [[H0, H0m], [H0m^T, Hm]] of u = [u0; um], after "
+        "update_kinematics (forward_kinematics and link_inertias suffice). SPART: GIM.");
+  m.def("convective_inertia", [](const PyModel& model, PyData& w) {
+          w.check(model);
+          convective_inertia(model.model(), w.kin, w.dyn, w.results->C);
+          return w.C;
+        }, "model"_a, "data"_a,
+        "C ((6 + n) x (6 + n)), the convective inertia: H udot + C u = tau. After update_kinematics. SPART: CIM.");
+  m.def("inverse_dynamics", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot, ArrayLike wF0,
+                               ArrayLike wFm, const ForceFrames& frames) {
+          w.check(model);
+          const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
+          const Wrenches loads(w, wF0, wFm);
+          loads.with(w, [&](const auto& f0, const auto& fm) {
+            inverse_dynamics(model.model(), w.kin, w.dyn, frames, a.vec(), b.vec(), f0, fm, w.results->tau0, w.results->taum);
+          });
+          return nb::make_tuple(w.tau0, w.taum);
+        }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
+        "frames"_a = ForceFrames{},
+        "(tau0 (6), taum (n)): the generalized forces that give the accelerations u0dot, umdot with the external "
+        "wrenches wF0 (6, [torque; force] at the base CoM) and wFm (6 x num_links, one column per link), by the "
+        "O(n) recursive Newton-Euler (flying base). After update_kinematics. Non-finite input gives non-finite "
+        "output. SPART: ID.");
+  m.def("floating_inverse_dynamics", [](const PyModel& model, PyData& w, ArrayLike umdot, ArrayLike wF0,
+                                        ArrayLike wFm, const ForceFrames& frames) {
+          w.check(model);
+          const Input b = input(umdot, "umdot", w.num_coordinates);
+          const Wrenches loads(w, wF0, wFm);
+          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
+            return floating_inverse_dynamics(model.model(), w.kin, w.dyn, frames, b.vec(), f0, fm, w.results->fid_u0dot,
+                                             w.results->fid_taum);
+          });
+          require(ok, "floating_inverse_dynamics");
+          return nb::make_tuple(w.fid_u0dot, w.fid_taum);
+        }, "model"_a, "data"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(), "frames"_a = ForceFrames{},
+        "(u0dot (6), taum (n)): the base's acceleration and the joint forces of a free-floating base (no base "
+        "force) for the joint accelerations umdot. After update_kinematics. Raises spart.DynamicsError where the "
+        "C++ call returns false (a singular base inertia, non-finite input). SPART: Floating_ID.");
+  m.def("forward_dynamics", [](const PyModel& model, PyData& w, ArrayLike tau0, ArrayLike taum, ArrayLike wF0,
+                               ArrayLike wFm, const ForceFrames& frames) {
+          w.check(model);
+          const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
+          const Wrenches loads(w, wF0, wFm);
+          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
+            return forward_dynamics(model.model(), w.kin, w.dyn, frames, a.vec(), b.vec(), f0, fm, w.results->u0dot,
+                                    w.results->umdot);
+          });
+          require(ok, "forward_dynamics");
+          return nb::make_tuple(w.u0dot, w.umdot);
+        }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
+        "frames"_a = ForceFrames{},
+        "(u0dot (6), umdot (n)): the accelerations under the base generalized force tau0 = [torque (base frame); "
+        "force] and joint forces taum, with the wrenches wF0, wFm, by the O(n) articulated-body recursion "
+        "(DeNOC). After update_kinematics. Raises spart.DynamicsError where the C++ call returns false (non-finite "
+        "input, a joint that moves no inertia). SPART: FD.");
+  m.def("inverse_generalized_inertia", [](const PyModel& model, PyData& w) {
+          w.check(model);
+          require(inverse_generalized_inertia(model.model(), w.kin, w.dyn, w.inverse, w.results->Hinv),
+                  "inverse_generalized_inertia");
+          return w.Hinv;
+        }, "model"_a, "data"_a, "H^-1 ((6 + n) x (6 + n)) in O(n^2) from the articulated inertias, after update_kinematics.");
+  m.def("inverse_dynamics_derivatives", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot,
+                                           ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames) {
+          w.check(model);
+          const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
+          const Wrenches loads(w, wF0, wFm);
+          Results& r = *w.results;
+          loads.with(w, [&](const auto& f0, const auto& fm) {
+            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, a.vec(), b.vec(), f0, fm,
+                                         r.id_dq, r.id_du, r.id_dudot);
+          });
+          return nb::make_tuple(w.id_dq, w.id_du, w.id_dudot);
+        }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
+        "frames"_a = ForceFrames{},
+        "(dtau_dq, dtau_du, dtau_dudot), each (6 + n) x (6 + n): the derivatives of inverse_dynamics' [tau0; taum] "
+        "with respect to the configuration's tangent [dtheta (base frame); dr0; dqm], u and udot "
+        "(docs/dynamics.md). After update_kinematics.");
+  m.def("forward_dynamics_derivatives", [](const PyModel& model, PyData& w, ArrayLike tau0, ArrayLike taum,
+                                           ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames) {
+          w.check(model);
+          const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
+          const Wrenches loads(w, wF0, wFm);
+          Results& r = *w.results;
+          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
+            return forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, a.vec(), b.vec(), f0,
+                                                fm, r.fd_dq, r.fd_du, r.fd_dtau);
+          });
+          require(ok, "forward_dynamics_derivatives");
+          return nb::make_tuple(w.fd_dq, w.fd_du, w.fd_dtau);
+        }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
+        "frames"_a = ForceFrames{},
+        "(dudot_dq, dudot_du, dudot_dtau), each (6 + n) x (6 + n): the derivatives of forward_dynamics' [u0dot; "
+        "umdot] with respect to the configuration's tangent, u and [tau0; taum]. After update_kinematics. Raises "
+        "spart.DynamicsError as forward_dynamics.");
+}
+
+}  // namespace spart::python

@@ -1,0 +1,137 @@
+// spart._spart: the module, its exceptions and warning category, input checks and the
+// workspace's result arrays.
+#include "common.hpp"
+
+#include <cstdint>
+#include <sstream>
+
+namespace spart::python {
+
+PyObject* model_warning = nullptr;
+
+void warn_all(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(model_warning, w.c_str(), 2) != 0) throw nb::python_error();
+}
+
+std::string shape_text(const InArray& a) {
+  std::ostringstream s;
+  s << '(';
+  for (std::size_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
+  s << (a.ndim() == 1 ? ",)" : ")");
+  return s.str();
+}
+
+namespace {
+std::string expected_text(Eigen::Index rows, Eigen::Index cols) {
+  return cols < 0 ? "(" + std::to_string(rows) + ",)" : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
+}
+}  // namespace
+
+nb::object real_array(nb::handle h, const char* name, bool c_order) {
+  static nb::object asarray = nb::module_::import_("numpy").attr("asarray");
+  nb::object a = asarray(h);
+  const nb::object dtype = a.attr("dtype");
+  const std::string kind = nb::cast<std::string>(dtype.attr("kind"));
+  if (kind != "f" && kind != "i" && kind != "u" && kind != "b")
+    throw nb::type_error((std::string(name) + ": expected real numbers, got an array of dtype " +
+                          nb::cast<std::string>(dtype.attr("name")))
+                             .c_str());
+  return asarray(a, "dtype"_a = "float64", "order"_a = c_order ? "C" : "K");
+}
+
+Input input(nb::handle h, const char* name, Eigen::Index rows, Eigen::Index cols) {
+  Input in;
+  if (h.is_none())
+    throw nb::type_error((std::string(name) + ": expected an array of shape " + expected_text(rows, cols) + ", got None").c_str());
+  // not a float64 array: converted once (lists, integers, float32)
+  if (!nb::try_cast(h, in.array, false)) in.array = nb::cast<InArray>(real_array(h, name, false), false);
+  const InArray& a = in.array;
+  const bool vector = cols < 0;
+  bool ok = false;
+  if (a.ndim() == 1) {
+    ok = vector && Eigen::Index(a.shape(0)) == rows;
+    in.row_stride = a.stride(0);
+    in.column_stride = rows * in.row_stride;
+  } else if (a.ndim() == 2) {
+    ok = Eigen::Index(a.shape(0)) == rows && Eigen::Index(a.shape(1)) == (vector ? 1 : cols);
+    in.row_stride = a.stride(0);
+    in.column_stride = a.stride(1);
+  }
+  if (!ok)
+    throw nb::value_error((std::string(name) + ": expected shape " + expected_text(rows, cols) + ", got " + shape_text(a)).c_str());
+  in.rows = rows;
+  in.cols = vector ? 1 : cols;
+  in.data = a.data();
+  return in;
+}
+
+namespace {
+/// A read-only numpy array of the buffer, held alive by `owner` (the results' capsule).
+nb::object view(const Eigen::MatrixXd& m, nb::handle owner) {
+  return nb::cast(ResultArray(m.data(), {std::size_t(m.rows()), std::size_t(m.cols())}, owner,
+                              {1, std::int64_t(m.rows())}));
+}
+nb::object view(const Eigen::VectorXd& v, nb::handle owner) {
+  return nb::cast(ResultArray(v.data(), {std::size_t(v.size())}, owner, {1}));
+}
+}  // namespace
+
+PyData::PyData(const PyModel& m)
+    : num_bodies(m.model().num_bodies()), num_coordinates(m.model().num_coordinates()), kin(m.model()),
+      dyn(m.model()), derivatives(m.model()), inverse(m.model()), linearization(m.model()), forces(m.model()),
+      state(m.model().num_coordinates()), next_state(m.model().num_coordinates()),
+      zero_link_wrenches(Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, m.model().num_links())),
+      results(std::make_shared<Results>()) {
+  const Eigen::Index n = num_coordinates, nu = 6 + n, nx = 12 + 2 * n;
+  Results& r = *results;
+  r.H.setZero(nu, nu); r.C.setZero(nu, nu); r.Hinv.setZero(nu, nu);
+  r.N.setZero(6 * Eigen::Index(num_bodies), nu); r.Ndot.setZero(6 * Eigen::Index(num_bodies), nu);
+  r.J0.setZero(6, 6); r.Jm.setZero(6, n); r.J0dot.setZero(6, 6); r.Jmdot.setZero(6, n);
+  r.tau0.setZero(6); r.taum.setZero(n); r.u0dot.setZero(6); r.umdot.setZero(n);
+  r.fid_u0dot.setZero(6); r.fid_taum.setZero(n);
+  for (Eigen::MatrixXd* d : {&r.id_dq, &r.id_du, &r.id_dudot, &r.fd_dq, &r.fd_du, &r.fd_dtau}) d->setZero(nu, nu);
+  r.x_next.setZero(state_size(num_coordinates));
+  r.A.setZero(nx, nx);
+  r.B.setZero(nx, nu);
+  // every array holds the capsule, the capsule the buffers
+  nb::capsule owner(new std::shared_ptr<Results>(results),
+                    [](void* p) noexcept { delete static_cast<std::shared_ptr<Results>*>(p); });
+  H = view(r.H, owner); C = view(r.C, owner); Hinv = view(r.Hinv, owner);
+  N = view(r.N, owner); Ndot = view(r.Ndot, owner);
+  J0 = view(r.J0, owner); Jm = view(r.Jm, owner); J0dot = view(r.J0dot, owner); Jmdot = view(r.Jmdot, owner);
+  tau0 = view(r.tau0, owner); taum = view(r.taum, owner); u0dot = view(r.u0dot, owner); umdot = view(r.umdot, owner);
+  fid_u0dot = view(r.fid_u0dot, owner); fid_taum = view(r.fid_taum, owner);
+  id_dq = view(r.id_dq, owner); id_du = view(r.id_du, owner); id_dudot = view(r.id_dudot, owner);
+  fd_dq = view(r.fd_dq, owner); fd_du = view(r.fd_du, owner); fd_dtau = view(r.fd_dtau, owner);
+  x_next = view(r.x_next, owner); A = view(r.A, owner); B = view(r.B, owner);
+}
+
+void PyData::check(const PyModel& m) const {
+  if (m.model().num_bodies() != num_bodies || m.model().num_coordinates() != num_coordinates)
+    throw nb::value_error(("data: made for a model of " + std::to_string(num_bodies) + " bodies and " +
+                           std::to_string(num_coordinates) + " coordinates, called with one of " +
+                           std::to_string(m.model().num_bodies()) + " and " + std::to_string(m.model().num_coordinates()))
+                              .c_str());
+}
+
+}  // namespace spart::python
+
+NB_MODULE(_spart, m) {
+  using namespace spart::python;
+  m.doc() = "spart's C++ library (runtime-sized models, float64); use it through the `spart` package.";
+  m.attr("__version__") = spart::version;
+  static nb::exception<ModelError> model_error(m, "ModelError", PyExc_ValueError);
+  static nb::exception<DynamicsError> dynamics_error(m, "DynamicsError", PyExc_ArithmeticError);
+  model_warning = PyErr_NewExceptionWithDoc("spart._spart.ModelWarning",
+                                            "A model file loaded with something worth a look (a point mass, a "
+                                            "semi-definite inertia, ...): the message names the element.",
+                                            PyExc_UserWarning, nullptr);
+  m.attr("ModelWarning") = nb::handle(model_warning);
+  bind_model(m);
+  bind_kinematics(m);
+  bind_dynamics(m);
+  bind_simulation(m);
+  bind_batch(m);
+  bind_compat(m);
+}
