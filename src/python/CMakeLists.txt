@@ -9,11 +9,18 @@ if(NOT nanobind_DIR)
     OUTPUT_VARIABLE nanobind_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 find_package(nanobind 3.1 CONFIG REQUIRED)
+# numpy's headers: inputs are read from numpy's array struct in place (src/python/module.cpp).
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get_include())"
+  OUTPUT_VARIABLE spart_numpy_include OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE spart_numpy_found)
+if(NOT spart_numpy_found EQUAL 0 OR NOT EXISTS "${spart_numpy_include}/numpy/ndarraytypes.h")
+  message(FATAL_ERROR "spart: the Python extension needs numpy's headers (pip install numpy) for ${Python_EXECUTABLE}")
+endif()
 
 # NOMINSIZE: nanobind would compile for size (-Os); the algorithms are the reason for the module.
 nanobind_add_module(_spart NB_STATIC NOMINSIZE NB_SUPPRESS_WARNINGS
-  module.cpp model.cpp kinematics.cpp dynamics.cpp simulation.cpp batch.cpp compat.cpp)
+  module.cpp model.cpp kinematics.cpp dynamics.cpp simulation.cpp batch.cpp compat.cpp control.cpp analysis.cpp)
 target_link_libraries(_spart PRIVATE spart::io spart_warnings)
+target_include_directories(_spart SYSTEM PRIVATE ${spart_numpy_include})
 # Beside an empty package file, so that the stub generator imports it as spart._spart.
 set(stage ${CMAKE_CURRENT_BINARY_DIR}/stage)
 file(WRITE ${stage}/spart/__init__.py "")
@@ -23,3 +30,5 @@ nanobind_add_stub(_spart_stub MODULE spart._spart OUTPUT ${stage}/spart/_spart.p
 
 install(TARGETS _spart LIBRARY DESTINATION spart)
 install(FILES ${stage}/spart/_spart.pyi ${stage}/spart/py.typed DESTINATION spart)
+# The model `python -m spart.bench` times beside chain7 (tests/data/README.md: its origin, BSD-3-Clause).
+install(FILES ${PROJECT_SOURCE_DIR}/tests/data/models/kuka_iiwa.urdf DESTINATION spart/models)

@@ -58,20 +58,20 @@ struct ArrayLike {
   operator nb::handle() const { return h; }
 };
 
-/// Any array-like of real numbers as float64: float64 arrays of any layout are read in place,
-/// anything else (lists, ints, float32) is converted once; complex, object or text refused.
 using InArray = nb::ndarray<const double, nb::device::cpu>;
 using MatrixMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
 using VectorMap = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
 
-/// An input argument held while a call reads it: the array and where its values are.
+/// An input argument while a call reads it: where its values are. A float64 numpy array of
+/// native byte order is read in place, whatever its strides (no copy, no allocation); anything
+/// else that holds real numbers (lists, integers, float32) is converted once, into `converted`.
 struct Input {
-  InArray array;
+  nb::object converted;
   const double* data = nullptr;
   Eigen::Index rows = 0, cols = 0, row_stride = 1, column_stride = 1;
+  MatrixMap map() const { return MatrixMap(data, rows, cols, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(column_stride, row_stride)); }
   /// The values of a vector argument (rows x 1).
   VectorMap vec() const { return VectorMap(data, rows, Eigen::InnerStride<Eigen::Dynamic>(row_stride)); }
-  MatrixMap map() const { return MatrixMap(data, rows, cols, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(column_stride, row_stride)); }
 };
 /// The argument `name` as a rows x cols matrix, or a ValueError "name: expected shape (r, c),
 /// got (a, b)". A vector (cols = -1) is (rows,) or (rows, 1).
@@ -88,6 +88,15 @@ std::string shape_text(const InArray& a);
 /// valid after its workspace is gone; the next call of the same function overwrites it.
 struct Results;
 using ResultArray = nb::ndarray<nb::numpy, const double>;
+
+/// What a call returns (the workspace's arrays, typed so that the stubs name them).
+using Array = nb::typed<nb::object, ResultArray>;
+using Pair = nb::typed<nb::tuple, ResultArray, ResultArray>;
+using Triple = nb::typed<nb::tuple, ResultArray, ResultArray, ResultArray>;
+template <class T>
+T returned(const nb::object& o) {
+  return nb::borrow<T>(o);
+}
 
 /// spart.Data: the workspace of every algorithm for one model's sizes, and its results.
 struct PyData {
@@ -106,6 +115,8 @@ struct PyData {
   // The results' arrays (each a view of a buffer in `results`).
   nb::object H, C, Hinv, N, Ndot, J0, Jm, J0dot, Jmdot, tau0, taum, u0dot, umdot, fid_u0dot, fid_taum, id_dq, id_du,
       id_dudot, fd_dq, fd_du, fd_dtau, x_next, A, B;
+  // The tuples the calls return (made once: the same arrays every call).
+  nb::object id_out, fid_out, fd_out, idd_out, fdd_out, jacobian_out, jacobian_derivative_out, linearization_out;
 
   /// Refuses a model of other sizes than the workspace's.
   void check(const PyModel& m) const;
@@ -166,5 +177,7 @@ void bind_dynamics(nb::module_& m);
 void bind_simulation(nb::module_& m);
 void bind_batch(nb::module_& m);
 void bind_compat(nb::module_& m);
+void bind_control(nb::module_& m);
+void bind_analysis(nb::module_& m);
 
 }  // namespace spart::python

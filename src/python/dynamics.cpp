@@ -59,14 +59,14 @@ void bind_dynamics(nb::module_& m) {
   m.def("generalized_inertia", [](const PyModel& model, PyData& w) {
           w.check(model);
           generalized_inertia(model.model(), w.kin, w.dyn, w.results->H);
-          return w.H;
+          return returned<Array>(w.H);
         }, "model"_a, "data"_a,
         "H ((6 + n) x (6 + n)), the generalized inertia [[H0, H0m], [H0m^T, Hm]] of u = [u0; um], after "
         "update_kinematics (forward_kinematics and link_inertias suffice). SPART: GIM.");
   m.def("convective_inertia", [](const PyModel& model, PyData& w) {
           w.check(model);
           convective_inertia(model.model(), w.kin, w.dyn, w.results->C);
-          return w.C;
+          return returned<Array>(w.C);
         }, "model"_a, "data"_a,
         "C ((6 + n) x (6 + n)), the convective inertia: H udot + C u = tau. After update_kinematics. SPART: CIM.");
   m.def("inverse_dynamics", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot, ArrayLike wF0,
@@ -77,7 +77,7 @@ void bind_dynamics(nb::module_& m) {
           loads.with(w, [&](const auto& f0, const auto& fm) {
             inverse_dynamics(model.model(), w.kin, w.dyn, frames, a.vec(), b.vec(), f0, fm, w.results->tau0, w.results->taum);
           });
-          return nb::make_tuple(w.tau0, w.taum);
+          return returned<Pair>(w.id_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = ForceFrames{},
         "(tau0 (6), taum (n)): the generalized forces that give the accelerations u0dot, umdot with the external "
@@ -94,7 +94,7 @@ void bind_dynamics(nb::module_& m) {
                                              w.results->fid_taum);
           });
           require(ok, "floating_inverse_dynamics");
-          return nb::make_tuple(w.fid_u0dot, w.fid_taum);
+          return returned<Pair>(w.fid_out);
         }, "model"_a, "data"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(), "frames"_a = ForceFrames{},
         "(u0dot (6), taum (n)): the base's acceleration and the joint forces of a free-floating base (no base "
         "force) for the joint accelerations umdot. After update_kinematics. Raises spart.DynamicsError where the "
@@ -109,7 +109,7 @@ void bind_dynamics(nb::module_& m) {
                                     w.results->umdot);
           });
           require(ok, "forward_dynamics");
-          return nb::make_tuple(w.u0dot, w.umdot);
+          return returned<Pair>(w.fd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = ForceFrames{},
         "(u0dot (6), umdot (n)): the accelerations under the base generalized force tau0 = [torque (base frame); "
@@ -120,7 +120,7 @@ void bind_dynamics(nb::module_& m) {
           w.check(model);
           require(inverse_generalized_inertia(model.model(), w.kin, w.dyn, w.inverse, w.results->Hinv),
                   "inverse_generalized_inertia");
-          return w.Hinv;
+          return returned<Array>(w.Hinv);
         }, "model"_a, "data"_a, "H^-1 ((6 + n) x (6 + n)) in O(n^2) from the articulated inertias, after update_kinematics.");
   m.def("inverse_dynamics_derivatives", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot,
                                            ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames) {
@@ -132,7 +132,7 @@ void bind_dynamics(nb::module_& m) {
             inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, a.vec(), b.vec(), f0, fm,
                                          r.id_dq, r.id_du, r.id_dudot);
           });
-          return nb::make_tuple(w.id_dq, w.id_du, w.id_dudot);
+          return returned<Triple>(w.idd_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = ForceFrames{},
         "(dtau_dq, dtau_du, dtau_dudot), each (6 + n) x (6 + n): the derivatives of inverse_dynamics' [tau0; taum] "
@@ -149,7 +149,7 @@ void bind_dynamics(nb::module_& m) {
                                                 fm, r.fd_dq, r.fd_du, r.fd_dtau);
           });
           require(ok, "forward_dynamics_derivatives");
-          return nb::make_tuple(w.fd_dq, w.fd_du, w.fd_dtau);
+          return returned<Triple>(w.fdd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = ForceFrames{},
         "(dudot_dq, dudot_du, dudot_dtau), each (6 + n) x (6 + n): the derivatives of forward_dynamics' [u0dot; "

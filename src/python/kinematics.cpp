@@ -110,7 +110,7 @@ void bind_kinematics(nb::module_& m) {
           check_body(model, body);
           const Input p = input(point, "point", 3);
           jacobian(model.model(), w.kin, body, Vector3<double>(p.vec()), w.results->J0, w.results->Jm);
-          return nb::make_tuple(w.J0, w.Jm);
+          return returned<Pair>(w.jacobian_out);
         }, "model"_a, "data"_a, "body"_a, "point"_a,
         "(J0 (6x6), Jm (6xn)): the twist [angular velocity; velocity] of the inertial point `point` (3) moving with "
         "body `body` is J0 u0 + Jm um. After forward_kinematics. SPART: Jacob.");
@@ -119,19 +119,19 @@ void bind_kinematics(nb::module_& m) {
           check_body(model, body);
           const Input p = input(point, "point", 3);
           jacobian_derivative(model.model(), w.kin, body, Vector3<double>(p.vec()), w.results->J0dot, w.results->Jmdot);
-          return nb::make_tuple(w.J0dot, w.Jmdot);
+          return returned<Pair>(w.jacobian_derivative_out);
         }, "model"_a, "data"_a, "body"_a, "point"_a,
         "(J0dot, Jmdot): the time derivatives of jacobian()'s, after velocities. SPART: Jacobdot.");
   m.def("natural_orthogonal_complement", [](const PyModel& model, PyData& w) {
           w.check(model);
           natural_orthogonal_complement(model.model(), w.kin, w.results->N);
-          return w.N;
+          return returned<Array>(w.N);
         }, "model"_a, "data"_a,
         "N ((6 + 6 num_links) x (6 + n)): every body's twist from u = [u0; um], [t0; tL] = N u (SPART: NOC).");
   m.def("natural_orthogonal_complement_derivative", [](const PyModel& model, PyData& w) {
           w.check(model);
           natural_orthogonal_complement_derivative(model.model(), w.kin, w.results->Ndot);
-          return w.Ndot;
+          return returned<Array>(w.Ndot);
         }, "model"_a, "data"_a, "Ndot, the time derivative of N, after velocities (SPART: NOCdot).");
   m.def("linear_momentum", [](const PyModel& model, const PyData& w) {
           w.check(model);

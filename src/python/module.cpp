@@ -2,6 +2,9 @@
 // workspace's result arrays.
 #include "common.hpp"
 
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/ndarraytypes.h>  // the array struct's fields (no C-API table: nothing to import)
+
 #include <cstdint>
 #include <sstream>
 
@@ -22,6 +25,8 @@ std::string shape_text(const InArray& a) {
   return s.str();
 }
 
+void set_ndarray_type(nb::handle type);
+
 namespace {
 std::string expected_text(Eigen::Index rows, Eigen::Index cols) {
   return cols < 0 ? "(" + std::to_string(rows) + ",)" : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
@@ -40,29 +45,61 @@ nb::object real_array(nb::handle h, const char* name, bool c_order) {
   return asarray(a, "dtype"_a = "float64", "order"_a = c_order ? "C" : "K");
 }
 
+namespace {
+/// numpy.ndarray, looked up when the module loads.
+PyTypeObject* ndarray_type = nullptr;
+
+/// The float64 array behind h when it is one that can be read in place (native byte order,
+/// aligned, strides whole elements), else nullptr. Reads numpy's array struct: no allocation.
+PyArrayObject* readable_float64(nb::handle h) noexcept {
+  if (!PyObject_TypeCheck(h.ptr(), ndarray_type)) return nullptr;
+  auto* a = reinterpret_cast<PyArrayObject*>(h.ptr());
+  if (PyArray_TYPE(a) != NPY_DOUBLE || PyArray_DESCR(a)->byteorder == NPY_OPPBYTE || !PyArray_ISALIGNED(a)) return nullptr;
+  for (int i = 0; i < PyArray_NDIM(a); ++i)
+    if (PyArray_STRIDES(a)[i] % npy_intp(sizeof(double)) != 0) return nullptr;
+  return a;
+}
+
+std::string shape_of(const PyArrayObject* a) {
+  std::ostringstream s;
+  s << '(';
+  for (int i = 0; i < PyArray_NDIM(a); ++i) s << (i ? ", " : "") << PyArray_DIMS(a)[i];
+  s << (PyArray_NDIM(a) == 1 ? ",)" : ")");
+  return s.str();
+}
+}  // namespace
+
+void set_ndarray_type(nb::handle type) { ndarray_type = reinterpret_cast<PyTypeObject*>(type.ptr()); }
+
 Input input(nb::handle h, const char* name, Eigen::Index rows, Eigen::Index cols) {
   Input in;
   if (h.is_none())
     throw nb::type_error((std::string(name) + ": expected an array of shape " + expected_text(rows, cols) + ", got None").c_str());
-  // not a float64 array: converted once (lists, integers, float32)
-  if (!nb::try_cast(h, in.array, false)) in.array = nb::cast<InArray>(real_array(h, name, false), false);
-  const InArray& a = in.array;
+  PyArrayObject* a = readable_float64(h);
+  if (!a) {  // converted once (lists, integers, float32, byte-swapped or unaligned arrays)
+    in.converted = real_array(h, name, false);
+    a = readable_float64(in.converted);
+    if (!a) throw nb::type_error((std::string(name) + ": could not be read as float64").c_str());
+  }
   const bool vector = cols < 0;
+  const npy_intp* shape = PyArray_DIMS(a);
+  const npy_intp* strides = PyArray_STRIDES(a);
+  constexpr npy_intp size = sizeof(double);
   bool ok = false;
-  if (a.ndim() == 1) {
-    ok = vector && Eigen::Index(a.shape(0)) == rows;
-    in.row_stride = a.stride(0);
+  if (PyArray_NDIM(a) == 1) {
+    ok = vector && shape[0] == rows;
+    in.row_stride = strides[0] / size;
     in.column_stride = rows * in.row_stride;
-  } else if (a.ndim() == 2) {
-    ok = Eigen::Index(a.shape(0)) == rows && Eigen::Index(a.shape(1)) == (vector ? 1 : cols);
-    in.row_stride = a.stride(0);
-    in.column_stride = a.stride(1);
+  } else if (PyArray_NDIM(a) == 2) {
+    ok = shape[0] == rows && shape[1] == (vector ? 1 : cols);
+    in.row_stride = strides[0] / size;
+    in.column_stride = strides[1] / size;
   }
   if (!ok)
-    throw nb::value_error((std::string(name) + ": expected shape " + expected_text(rows, cols) + ", got " + shape_text(a)).c_str());
+    throw nb::value_error((std::string(name) + ": expected shape " + expected_text(rows, cols) + ", got " + shape_of(a)).c_str());
   in.rows = rows;
   in.cols = vector ? 1 : cols;
-  in.data = a.data();
+  in.data = static_cast<const double*>(PyArray_DATA(a));
   return in;
 }
 
@@ -105,6 +142,14 @@ PyData::PyData(const PyModel& m)
   id_dq = view(r.id_dq, owner); id_du = view(r.id_du, owner); id_dudot = view(r.id_dudot, owner);
   fd_dq = view(r.fd_dq, owner); fd_du = view(r.fd_du, owner); fd_dtau = view(r.fd_dtau, owner);
   x_next = view(r.x_next, owner); A = view(r.A, owner); B = view(r.B, owner);
+  id_out = nb::make_tuple(tau0, taum);
+  fid_out = nb::make_tuple(fid_u0dot, fid_taum);
+  fd_out = nb::make_tuple(u0dot, umdot);
+  idd_out = nb::make_tuple(id_dq, id_du, id_dudot);
+  fdd_out = nb::make_tuple(fd_dq, fd_du, fd_dtau);
+  jacobian_out = nb::make_tuple(J0, Jm);
+  jacobian_derivative_out = nb::make_tuple(J0dot, Jmdot);
+  linearization_out = nb::make_tuple(x_next, A, B);
 }
 
 void PyData::check(const PyModel& m) const {
@@ -121,6 +166,7 @@ NB_MODULE(_spart, m) {
   using namespace spart::python;
   m.doc() = "spart's C++ library (runtime-sized models, float64); use it through the `spart` package.";
   m.attr("__version__") = spart::version;
+  set_ndarray_type(nb::module_::import_("numpy").attr("ndarray"));
   static nb::exception<ModelError> model_error(m, "ModelError", PyExc_ValueError);
   static nb::exception<DynamicsError> dynamics_error(m, "DynamicsError", PyExc_ArithmeticError);
   model_warning = PyErr_NewExceptionWithDoc("spart._spart.ModelWarning",
@@ -134,4 +180,6 @@ NB_MODULE(_spart, m) {
   bind_simulation(m);
   bind_batch(m);
   bind_compat(m);
+  bind_control(m);
+  bind_analysis(m);
 }

@@ -112,7 +112,7 @@ void bind_simulation(nb::module_& m) {
           const bool ok = linearize_step(model.model(), w.linearization, w.state, h, w.forces, integrator, next, r.A, r.B);
           if (!ok) throw DynamicsError("linearize_step failed: forward dynamics failed at a stage");
           state_to_vector(next, n, r.x_next);
-          return nb::make_tuple(w.x_next, w.A, w.B);
+          return returned<Triple>(w.linearization_out);
         }, "model"_a, "data"_a, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(),
         "wFm"_a = nb::none(), "frames"_a = ForceFrames{}, "integrator"_a = StepIntegrator::rk4,
         "(x_next (13 + 2 n), A ((12 + 2 n)^2), B ((12 + 2 n) x (6 + n))): one plant step from x and its "
