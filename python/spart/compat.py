@@ -24,7 +24,8 @@ Offered: urdf2robot, DH_Serial2robot, ConnectivityMap, SkewSym; Kinematics, Diff
 Velocities, Accelerations, I_I, Center_of_Mass, Jacob, Jacobdot, NOC, NOCdot; MCB, GIM, CIM,
 GIM_NOC, CIM_NOC, ID, FD, Floating_ID; and, not SPART's, robot_from_json (a robot struct saved
 as JSON) and robot_from_model (the struct of a spart.Model). SPART's attitude conversions
-(Angles321_DCM, quat_DCM, ...) are not offered: the extension does not bind them.
+(Angles321_DCM, DCM_Angles321, Angles123_DCM, quat_DCM, DCM_quat, Euler_DCM) are spart's
+(spart/attitude.hpp).
 
 How the results are computed
 ----------------------------
@@ -82,6 +83,13 @@ __all__ = [
     "robot_from_model",
     "ConnectivityMap",
     "SkewSym",
+    "Angles321_DCM",
+    "DCM_Angles321",
+    "Angles123_DCM",
+    "DCM_Angles123",
+    "quat_DCM",
+    "DCM_quat",
+    "Euler_DCM",
     "Kinematics",
     "DiffKinematics",
     "Velocities",
@@ -349,6 +357,45 @@ def SkewSym(x):
     """T = SkewSym(x): the 3x3 skew-symmetric matrix of x (3), T @ y = cross(x, y)."""
     a = _vector("SkewSym", "x", x, 3)
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def Angles321_DCM(Angles):
+    """DCM = Angles321_DCM(Angles): the DCM of the 3-2-1 angles [phi; theta; psi] (rad);
+    spart.dcm_from_angles321."""
+    return _spart.dcm_from_angles321(_vector("Angles321_DCM", "Angles", Angles, 3))
+
+
+def DCM_Angles321(DCM):
+    """Angles = DCM_Angles321(DCM): the 3-2-1 angles (3 x 1, rad); spart.angles321_from_dcm."""
+    return _column(_spart.angles321_from_dcm(_matrix("DCM_Angles321", "DCM", DCM, (3, 3))))
+
+
+def Angles123_DCM(Angles):
+    """DCM = Angles123_DCM(Angles): the DCM of the 1-2-3 angles (rad); spart.dcm_from_angles123."""
+    return _spart.dcm_from_angles123(_vector("Angles123_DCM", "Angles", Angles, 3))
+
+
+def DCM_Angles123(DCM):
+    """Angles = DCM_Angles123(DCM): the 1-2-3 angles (3 x 1, rad); spart.angles123_from_dcm
+    (not in SPART, the inverse of Angles123_DCM)."""
+    return _column(_spart.angles123_from_dcm(_matrix("DCM_Angles123", "DCM", DCM, (3, 3))))
+
+
+def quat_DCM(q):
+    """DCM = quat_DCM(q): the DCM of a scalar-last quaternion q = [e sin(a/2); cos(a/2)];
+    spart.dcm_from_quaternion."""
+    return _spart.dcm_from_quaternion(_vector("quat_DCM", "q", q, 4))
+
+
+def DCM_quat(DCM):
+    """q = DCM_quat(DCM): the scalar-last quaternion (4 x 1) of a DCM; spart.quaternion_from_dcm."""
+    return _column(_spart.quaternion_from_dcm(_matrix("DCM_quat", "DCM", DCM, (3, 3))))
+
+
+def Euler_DCM(e, alpha):
+    """DCM = Euler_DCM(e, alpha): the DCM of a rotation by alpha (rad) about the unit axis e;
+    spart.dcm_from_euler_axis."""
+    return _spart.dcm_from_euler_axis(_vector("Euler_DCM", "e", e, 3), float(alpha))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -21,6 +21,14 @@ nanobind_add_module(_spart NB_STATIC NOMINSIZE NB_SUPPRESS_WARNINGS
   module.cpp model.cpp kinematics.cpp dynamics.cpp simulation.cpp batch.cpp compat.cpp control.cpp analysis.cpp)
 target_link_libraries(_spart PRIVATE spart::io spart_warnings)
 target_include_directories(_spart SYSTEM PRIVATE ${spart_numpy_include})
+# Count the module's own heap calls (tests/python/test_no_allocation.py): GNU ld and lld route
+# them through counters in module.cpp. Elsewhere the count is not offered and the test skips.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_compile_definitions(_spart PRIVATE SPART_COUNT_HEAP_CALLS)
+  foreach(symbol malloc calloc realloc posix_memalign _Znwm _Znam _ZnwmSt11align_val_t)
+    target_link_options(_spart PRIVATE "LINKER:--wrap=${symbol}")
+  endforeach()
+endif()
 # Beside an empty package file, so that the stub generator imports it as spart._spart.
 set(stage ${CMAKE_CURRENT_BINARY_DIR}/stage)
 file(WRITE ${stage}/spart/__init__.py "")

@@ -15,21 +15,6 @@ namespace spart::python {
 namespace {
 
 using Index = Eigen::Index;
-using OutArray = nb::ndarray<nb::numpy, double>;
-using RowMajorX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-/// A new C-ordered float64 array holding a copy of m: 1-D for a compile-time column vector.
-template <class D>
-OutArray copy_of(const Eigen::MatrixBase<D>& m) {
-  auto copy = std::make_unique<RowMajorX>(m);
-  const std::size_t rows = std::size_t(copy->rows()), cols = std::size_t(copy->cols());
-  double* data = copy->data();
-  nb::capsule owner(copy.get(), [](void* p) noexcept { delete static_cast<RowMajorX*>(p); });
-  copy.release();
-  if constexpr (D::ColsAtCompileTime == 1) return OutArray(data, {rows}, owner);
-  else return OutArray(data, {rows, cols}, owner);
-}
-
 /// A C-ordered buffer filled without the GIL, handed to numpy afterwards (which then owns it).
 template <class T>
 struct Buffer {
@@ -52,27 +37,6 @@ bool is_selection(const Eigen::Ref<const Eigen::VectorXd>& v) {
     if (!(v(i) == 0.0 || v(i) == 1.0)) return false;
   return true;
 }
-
-void check_body(const PyModel& m, int body) {
-  if (body < 0 || body >= m.model().num_bodies())
-    throw nb::index_error(("body: " + std::to_string(body) + " is not a body of this model (0.." +
-                           std::to_string(m.model().num_bodies() - 1) + ")")
-                              .c_str());
-}
-
-/// The model sizes an object was built for; its calls refuse a model of others.
-struct Sizes {
-  explicit Sizes(const PyModel& m) : num_bodies(m.model().num_bodies()), num_coordinates(m.model().num_coordinates()) {}
-  int num_bodies, num_coordinates;
-  void check(const char* who, const PyModel& m) const {
-    if (m.model().num_bodies() != num_bodies || m.model().num_coordinates() != num_coordinates)
-      throw nb::value_error((std::string(who) + ": built for a model of " + std::to_string(num_bodies) + " bodies and " +
-                             std::to_string(num_coordinates) + " coordinates, called with one of " +
-                             std::to_string(m.model().num_bodies()) + " and " +
-                             std::to_string(m.model().num_coordinates()))
-                                .c_str());
-  }
-};
 
 /// The base pose of a sweep: R0 (3x3, None: identity), r0 (3, None: zero).
 struct BasePose {
@@ -117,14 +81,26 @@ nb::dict ellipsoid(const Ellipsoid<double>& e) {
   return d;
 }
 
+/// The poses (and inertias) the ellipsoids are computed from are finite. Checked before the call: for
+/// a non-finite matrix Eigen's SVD reports InvalidInput and leaves zero singular values, which would
+/// read as a singular pose (the header does not look at the SVD's info()).
+void require_finite_state(const KinematicsX& kin, bool inertias, const char* what) {
+  bool ok = true;
+  for (std::size_t i = 0; ok && i < kin.R.size(); ++i)
+    ok = kin.R[i].allFinite() && kin.r[i].allFinite() && kin.r_joint[i].allFinite() && kin.axis[i].allFinite() &&
+         (!inertias || kin.inertia[i].allFinite());
+  if (!ok)
+    throw DynamicsError(std::string("Manipulability.") + what +
+                        " failed: the data's poses or inertias are not finite (a non-finite state); no ellipsoid");
+}
+
 /// A finite result, or (allow_infinite: static semi-axes at a singular pose) one without NaN.
 void require_result(const Ellipsoid<double>& e, bool allow_infinite, const char* what) {
   const bool ok = allow_infinite ? !(e.semi_axes.array().isNaN().any() || std::isnan(e.measure))
                                  : e.semi_axes.allFinite() && std::isfinite(e.measure);
   if (!ok)
     throw DynamicsError(std::string("Manipulability.") + what +
-                        " failed: a non-finite result (a non-finite state, or an inertia that is not positive "
-                        "definite)");
+                        " failed: a non-finite result (an inertia that is not positive definite?)");
 }
 
 long long checked_size(const PyGrid& g, long long max_samples) {
@@ -174,6 +150,7 @@ void bind_analysis(nb::module_& m) {
       .def("kinematic", [](PyManipulability& s, const PyModel& model, PyData& w) {
             s.sizes.check("Manipulability", model);
             w.check(model);
+            require_finite_state(w.kin, s.options.floating_base, "kinematic");
             const Ellipsoid<double>& e = s.analysis.kinematic(model.model(), w.kin, w.dyn);
             require_result(e, false, "kinematic");
             return ellipsoid(e);
@@ -181,27 +158,31 @@ void bind_analysis(nb::module_& m) {
           "The kinematic ellipsoid t^T (J J^T)^-1 t = 1 of the twists of unit-norm joint rates: semi-axes in m/s (or "
           "rad/s) per unit joint rate, measure km = prod(semi_axes) (0 at a singular pose, and when there are more "
           "rows than joints). After spart.update_kinematics (poses and, floating, link inertias; rates unused). "
-          "Raises spart.DynamicsError for a non-finite result.")
+          "Raises spart.DynamicsError for a non-finite state (poses, inertias) or result.")
       .def("static_force", [](PyManipulability& s, const PyModel& model, PyData& w) {
             s.sizes.check("Manipulability", model);
             w.check(model);
+            require_finite_state(w.kin, s.options.floating_base, "static_force");
             const Ellipsoid<double>& e = s.analysis.static_force(model.model(), w.kin, w.dyn);
             require_result(e, true, "static_force");
             return ellipsoid(e);
           }, "model"_a, "data"_a,
           "The static ellipsoid F^T (J J^T) F = 1 of the forces balanced by unit-norm joint torques (tau = J^T F): "
           "semi-axes 1/sigma_i (largest first; inf along a direction lost at a singular pose), measure 1/km. After "
-          "spart.update_kinematics. Raises spart.DynamicsError for a NaN result (infinite semi-axes are returned).")
+          "spart.update_kinematics. Raises spart.DynamicsError for a non-finite state or a NaN result (infinite "
+          "semi-axes are returned).")
       .def("dynamic", [](PyManipulability& s, const PyModel& model, PyData& w) {
             s.sizes.check("Manipulability", model);
             w.check(model);
+            require_finite_state(w.kin, true, "dynamic");
             const Ellipsoid<double>& e = s.analysis.dynamic(model.model(), w.kin, w.dyn);
             require_result(e, false, "dynamic");
             return ellipsoid(e);
           }, "model"_a, "data"_a,
           "The dynamic ellipsoid a^T (J M^-2 J^T)^-1 a = 1 of the point's accelerations from rest under unit-norm "
           "joint torques (a = J M^-1 tau; m/s^2 per N m): semi-axes sigma_i(J M^-1), measure their product. After "
-          "spart.update_kinematics (poses and link inertias). Raises spart.DynamicsError for a non-finite result.")
+          "spart.update_kinematics (poses and link inertias). Raises spart.DynamicsError for a non-finite state or "
+          "result.")
       .def_prop_ro("options", [](const PyManipulability& s) {
             nb::dict d;
             d["body"] = s.options.body;
@@ -224,7 +205,8 @@ void bind_analysis(nb::module_& m) {
           }, "model"_a, "samples"_a, "samples: values per joint coordinate (>= 2, else ValueError).")
       .def_prop_ro("size", [](const PyGrid& g) { return g.grid.size(); },
                    "samples^n, the number of samples (saturated at 2^63 - 1).")
-      .def_prop_ro("samples_per_joint", [](const PyGrid& g) { return g.grid.samples_per_joint(); })
+      .def_prop_ro("samples_per_joint", [](const PyGrid& g) { return g.grid.samples_per_joint(); },
+                   "The values per joint coordinate, as given.")
       .def("sample", [](const PyGrid& g, long long k) {
             if (k < 0 || k >= g.grid.size())
               throw nb::index_error(("k: " + std::to_string(k) + " is not a sample of the grid (0.." +
@@ -244,7 +226,7 @@ void bind_analysis(nb::module_& m) {
           const long long count = checked_size(g, max_samples);
           const int n = g.sizes.num_coordinates;
           const std::size_t k = std::size_t(count);
-          Buffer<double> points(3 * k), joints(return_joints ? std::size_t(n) * k : 0);
+          Buffer<double> points{3 * k}, joints{return_joints ? std::size_t(n) * k : 0};
           {
             KinematicsX kin(model.model());
             Eigen::VectorXd q(n);
@@ -253,10 +235,10 @@ void bind_analysis(nb::module_& m) {
             nb::gil_scoped_release release;
             sweep_workspace(model.model(), kin, g.grid, q, base.R, base.r, body, p,
                             [&](const Eigen::VectorXd& qk, const KinematicsX&, const Vector3<double>& x) {
-                              Eigen::Map<Vector3<double>>(out) = x;
+                              Eigen::Map<Vector3<double>>{out} = x;
                               out += 3;
                               if (return_joints) {
-                                Eigen::Map<Eigen::VectorXd>(qs, n) = qk;
+                                Eigen::Map<Eigen::VectorXd>{qs, n} = qk;
                                 qs += n;
                               }
                             });
@@ -290,8 +272,8 @@ void bind_analysis(nb::module_& m) {
           if (manipulability) manipulability->sizes.check("manipulability", model);
           checked_size(g, max_samples);
           const std::size_t cells = std::size_t(nx) * std::size_t(ny);
-          Buffer<bool> occupied(cells), boundary(cells);
-          Buffer<double> km(manipulability ? cells : 0), xs(std::size_t(nx)), ys(std::size_t(ny));
+          Buffer<bool> occupied{cells}, boundary{cells};
+          Buffer<double> km{manipulability ? cells : 0}, xs{std::size_t(nx)}, ys{std::size_t(ny)};
           long long visited = 0, inside = 0;
           {
             OccupancyGrid<double> grid(x0, y0, cell, nx, ny);
@@ -448,7 +430,7 @@ void bind_analysis(nb::module_& m) {
             out["qm"] = copy_of(end.joint_positions);
             if (record) {
               const std::size_t count = s_rec.size();
-              Buffer<double> s(count), pts(3 * count), xs(std::size_t(nx) * count);
+              Buffer<double> s{count}, pts{3 * count}, xs{std::size_t(nx) * count};
               std::copy(s_rec.begin(), s_rec.end(), s.data.get());
               std::copy(points_rec.begin(), points_rec.end(), pts.data.get());
               std::copy(states_rec.begin(), states_rec.end(), xs.data.get());

@@ -39,16 +39,6 @@ Block block(nb::handle h, const char* name, std::initializer_list<long> shape) {
   return b;
 }
 
-/// A new C-ordered array of the given shape.
-template <class T>
-nb::ndarray<nb::numpy, T> new_array(std::initializer_list<std::size_t> shape) {
-  std::size_t size = 1;
-  for (std::size_t s : shape) size *= s;
-  T* v = new T[size]();
-  nb::capsule owner(v, [](void* p) noexcept { delete[] static_cast<T*>(p); });
-  return nb::ndarray<nb::numpy, T>(v, shape, owner);
-}
-
 int thread_count(int threads, Index rows) {
   if (threads < 0) throw nb::value_error(("threads: expected 0 (one per core) or more, got " + std::to_string(threads)).c_str());
   const int cores = std::max(1u, std::thread::hardware_concurrency());
@@ -84,6 +74,26 @@ void parallel_rows(Index rows, int threads, F&& work) {
     }
   }
   if (failed) throw std::runtime_error("spart: a worker thread could not run (out of memory?)");
+}
+
+/// Each state's kinematics in turn, on `threads` threads: for rows [0, B) of the flat states xs,
+/// update_kinematics, then row(r, kin, dyn, zero_wrenches) with this thread's workspaces.
+template <class Row>
+void for_each_state(const ModelXd& model, const Block& xs, Index rows, int threads, Row&& row) {
+  const int n = model.num_coordinates();
+  const Index nx = state_size(n);
+  parallel_rows(rows, threads, [&](Index first, Index last) {
+    KinematicsX kin(model);
+    DynamicsX dyn(model);
+    StateX s(n);
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.num_links());
+    for (Index r = first; r < last; ++r) {
+      state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
+      s.base_attitude.normalize();
+      update_kinematics(model, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
+      row(r, kin, dyn, zero);
+    }
+  });
 }
 
 }  // namespace
@@ -157,21 +167,10 @@ void bind_batch(nb::module_& m) {
           double* out = udot.data();
           bool* ok_out = ok.data();
           const ModelXd& mdl = model.model();
-          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
-            KinematicsX kin(mdl);
-            DynamicsX dyn(mdl);
-            StateX s(n);
-            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
-            Eigen::VectorXd a0(6), am(n);
-            for (Index r = first; r < last; ++r) {
-              state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
-              s.base_attitude.normalize();
-              update_kinematics(mdl, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
-              Eigen::Map<const Eigen::VectorXd> t(taus.data + r * nu, nu);
-              ok_out[r] = forward_dynamics(mdl, kin, dyn, t.head<6>(), t.tail(n), Vector6<double>::Zero(), zero, a0, am);
-              Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
-              o << a0, am;
-            }
+          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero) {
+            Eigen::Map<const Eigen::VectorXd> t(taus.data + r * nu, nu);
+            Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
+            ok_out[r] = forward_dynamics(mdl, kin, dyn, t.head<6>(), t.tail(n), Vector6<double>::Zero(), zero, o.head<6>(), o.tail(n));
           });
           return nb::make_tuple(udot, ok);
         }, "model"_a, "x"_a, "tau"_a, "threads"_a = 0,
@@ -188,21 +187,10 @@ void bind_batch(nb::module_& m) {
           auto tau = new_array<double>({std::size_t(rows), std::size_t(nu)});
           double* out = tau.data();
           const ModelXd& mdl = model.model();
-          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
-            KinematicsX kin(mdl);
-            DynamicsX dyn(mdl);
-            StateX s(n);
-            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
-            Eigen::VectorXd t0(6), tm(n);
-            for (Index r = first; r < last; ++r) {
-              state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
-              s.base_attitude.normalize();
-              update_kinematics(mdl, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
-              Eigen::Map<const Eigen::VectorXd> a(acc.data + r * nu, nu);
-              inverse_dynamics(mdl, kin, dyn, a.head<6>(), a.tail(n), Vector6<double>::Zero(), zero, t0, tm);
-              Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
-              o << t0, tm;
-            }
+          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero) {
+            Eigen::Map<const Eigen::VectorXd> a(acc.data + r * nu, nu);
+            Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
+            inverse_dynamics(mdl, kin, dyn, a.head<6>(), a.tail(n), Vector6<double>::Zero(), zero, o.head<6>(), o.tail(n));
           });
           return tau;
         }, "model"_a, "x"_a, "udot"_a, "threads"_a = 0,

@@ -89,6 +89,33 @@ std::string shape_text(const InArray& a);
 struct Results;
 using ResultArray = nb::ndarray<nb::numpy, const double>;
 
+/// A new C-ordered float64 array holding a copy of m (1-D for a column-vector type), owned by numpy.
+using OutArray = nb::ndarray<nb::numpy, double>;
+using RowMajorX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <class D>
+OutArray copy_of(const Eigen::MatrixBase<D>& m) {
+  auto* copy = new RowMajorX(m);
+  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<RowMajorX*>(p); });
+  const std::size_t rows = std::size_t(copy->rows()), cols = std::size_t(copy->cols());
+  if constexpr (D::ColsAtCompileTime == 1) return OutArray(copy->data(), {rows}, owner);
+  else return OutArray(copy->data(), {rows, cols}, owner);
+}
+/// A new zeroed C-ordered array of the given shape, owned by numpy (filled by the caller).
+template <class T>
+nb::ndarray<nb::numpy, T> new_array(std::initializer_list<std::size_t> shape) {
+  std::size_t size = 1;
+  for (std::size_t s : shape) size *= s;
+  T* v = new T[size == 0 ? 1 : size]();
+  nb::capsule owner(v, [](void* p) noexcept { delete[] static_cast<T*>(p); });
+  return nb::ndarray<nb::numpy, T>(v, shape, owner);
+}
+
+/// An IndexError unless `body` is a body of the model.
+void check_body(const PyModel& m, int body);
+/// A ValueError "who: made for a model of B bodies and C coordinates, called with one of ..."
+/// unless the model has those sizes.
+void check_sizes(const char* who, int num_bodies, int num_coordinates, const PyModel& m);
+
 /// What a call returns (the workspace's arrays, typed so that the stubs name them).
 using Array = nb::typed<nb::object, ResultArray>;
 using Pair = nb::typed<nb::tuple, ResultArray, ResultArray>;
@@ -115,11 +142,23 @@ struct PyData {
   // The results' arrays (each a view of a buffer in `results`).
   nb::object H, C, Hinv, N, Ndot, J0, Jm, J0dot, Jmdot, tau0, taum, u0dot, umdot, fid_u0dot, fid_taum, id_dq, id_du,
       id_dudot, fd_dq, fd_du, fd_dtau, x_next, A, B;
+  nb::object com, point, linear_momentum, angular_momentum;
   // The tuples the calls return (made once: the same arrays every call).
   nb::object id_out, fid_out, fd_out, idd_out, fdd_out, jacobian_out, jacobian_derivative_out, linearization_out;
 
   /// Refuses a model of other sizes than the workspace's.
   void check(const PyModel& m) const;
+};
+
+/// The model sizes an object was made for (a controller, a grid); its calls refuse others.
+struct Sizes {
+  explicit Sizes(const PyModel& m) : num_bodies(m.model().num_bodies()), num_coordinates(m.model().num_coordinates()) {}
+  int num_bodies, num_coordinates;
+  void check(const char* who, const PyModel& m) const { check_sizes(who, num_bodies, num_coordinates, m); }
+  void check(const char* who, const PyModel& m, const PyData& w) const {
+    check(who, m);
+    w.check(m);
+  }
 };
 
 struct Results {
@@ -128,6 +167,7 @@ struct Results {
   Eigen::MatrixXd id_dq, id_du, id_dudot, fd_dq, fd_du, fd_dtau;
   Eigen::VectorXd x_next;
   Eigen::MatrixXd A, B;
+  Eigen::VectorXd com, point, linear_momentum, angular_momentum;
 };
 
 /// The flat state of the Python API: [quaternion w, x, y, z (base -> inertial); r0; qm; u0; um],

@@ -12,21 +12,6 @@ namespace spart::python {
 namespace {
 
 using Index = Eigen::Index;
-using OutArray = nb::ndarray<nb::numpy, double>;
-using RowMajorX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-/// A new C-ordered float64 array holding a copy of m: 1-D for a compile-time column vector.
-template <class D>
-OutArray copy_of(const Eigen::MatrixBase<D>& m) {
-  auto copy = std::make_unique<RowMajorX>(m);
-  const std::size_t rows = std::size_t(copy->rows()), cols = std::size_t(copy->cols());
-  double* data = copy->data();
-  nb::capsule owner(copy.get(), [](void* p) noexcept { delete static_cast<RowMajorX*>(p); });
-  copy.release();
-  if constexpr (D::ColsAtCompileTime == 1) return OutArray(data, {rows}, owner);
-  else return OutArray(data, {rows, cols}, owner);
-}
-
 /// An option the C++ check() refused: a ValueError with its message.
 void refuse(const char* error) {
   if (error) throw nb::value_error(error);
@@ -46,28 +31,6 @@ Eigen::VectorXd per_joint(ArrayLike h, const char* name, int n) {
   const nb::object a = real_array(h, name, false);
   if (nb::cast<int>(a.attr("ndim")) == 0) return Eigen::VectorXd::Constant(n, nb::cast<double>(a.attr("item")()));
   return input(a, name, n).vec();
-}
-
-/// The model sizes a controller was built for; its calls refuse a model (or data) of others.
-struct Sizes {
-  explicit Sizes(const PyModel& m) : num_bodies(m.model().num_bodies()), num_coordinates(m.model().num_coordinates()) {}
-  int num_bodies, num_coordinates;
-  void check(const char* who, const PyModel& m, const PyData& w) const {
-    if (m.model().num_bodies() != num_bodies || m.model().num_coordinates() != num_coordinates)
-      throw nb::value_error((std::string(who) + ": built for a model of " + std::to_string(num_bodies) + " bodies and " +
-                             std::to_string(num_coordinates) + " coordinates, called with one of " +
-                             std::to_string(m.model().num_bodies()) + " and " +
-                             std::to_string(m.model().num_coordinates()))
-                                .c_str());
-    w.check(m);
-  }
-};
-
-void check_body(const PyModel& m, int body) {
-  if (body < 0 || body >= m.model().num_bodies())
-    throw nb::index_error(("body: " + std::to_string(body) + " is not a body of this model (0.." +
-                           std::to_string(m.model().num_bodies() - 1) + ")")
-                              .c_str());
 }
 
 Vector6<double> optional6(ArrayLike h, const char* name) { return vector6(h, name, Vector6<double>::Zero()); }
@@ -124,6 +87,7 @@ struct PyTorque {
 }  // namespace
 
 void bind_control(nb::module_& m) {
+  const auto fresh = nb::rv_policy::move;  // properties return new arrays, not views of the object
   // --- the momentum map --------------------------------------------------------------------
   nb::class_<PyMap>(m, "FloatingBaseJacobian",
                     "The momentum map of a free-floating system and the generalized Jacobian of a point "
@@ -145,14 +109,14 @@ void bind_control(nb::module_& m) {
           "`point` (3, m) moving with body `body`), H0, H0m, H0^-1 H0m and J* for the state of data (after "
           "spart.update_kinematics). Raises spart.DynamicsError when H0 is not positive definite (the map is then "
           "unreliable), IndexError for a body the model does not have.")
-      .def_prop_ro("J0", [](const PyMap& s) { return copy_of(s.map.J0()); }, "J0 (6x6) of the last update.")
-      .def_prop_ro("Jm", [](const PyMap& s) { return copy_of(s.map.Jm()); }, "Jm (6 x n) of the last update.")
-      .def_prop_ro("H0", [](const PyMap& s) { return copy_of(s.map.H0()); },
+      .def_prop_ro("J0", [](const PyMap& s) { return copy_of(s.map.J0()); }, fresh, "J0 (6x6) of the last update.")
+      .def_prop_ro("Jm", [](const PyMap& s) { return copy_of(s.map.Jm()); }, fresh, "Jm (6 x n) of the last update.")
+      .def_prop_ro("H0", [](const PyMap& s) { return copy_of(s.map.H0()); }, fresh,
                    "H0 (6x6), the base block of the generalized inertia H (kg, kg m, kg m^2).")
-      .def_prop_ro("H0m", [](const PyMap& s) { return copy_of(s.map.H0m()); }, "H0m (6 x n), the base-joint block of H.")
-      .def_prop_ro("base_response", [](const PyMap& s) { return copy_of(s.map.base_response()); },
+      .def_prop_ro("H0m", [](const PyMap& s) { return copy_of(s.map.H0m()); }, fresh, "H0m (6 x n), the base-joint block of H.")
+      .def_prop_ro("base_response", [](const PyMap& s) { return copy_of(s.map.base_response()); }, fresh,
                    "H0^-1 H0m (6 x n): minus the base velocity u0 per unit joint rate at zero momentum.")
-      .def_prop_ro("generalized", [](const PyMap& s) { return copy_of(s.map.generalized()); },
+      .def_prop_ro("generalized", [](const PyMap& s) { return copy_of(s.map.generalized()); }, fresh,
                    "J* = Jm - J0 H0^-1 H0m (6 x n), the generalized Jacobian: the point's twist per unit joint rate "
                    "at zero momentum, the base free.")
       .def("momentum", [](const PyMap& s, ArrayLike u0, ArrayLike um) {
@@ -388,7 +352,7 @@ void bind_control(nb::module_& m) {
           "new arrays, that give the base exactly the acceleration u0dot_des (6, [rad/s^2, base frame; m/s^2]; None "
           "or zero: no reaction) while the joints track the reference; arguments otherwise as __call__. Raises "
           "spart.DynamicsError when the C++ call returns false (non-finite commands).")
-      .def_prop_ro("command", [](const PyTorque& s) { return copy_of(s.controller.command()); },
+      .def_prop_ro("command", [](const PyTorque& s) { return copy_of(s.controller.command()); }, fresh,
                    "qddot_cmd (n, rad/s^2) of the last call (a new array).")
       .def_prop_ro("options", [](const PyTorque& s) {
             nb::dict d;

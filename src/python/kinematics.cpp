@@ -7,13 +7,6 @@ namespace {
 
 using Index = Eigen::Index;
 
-/// A new float64 array of a small result (3-vectors).
-nb::object fresh(const Vector3<double>& v) {
-  auto* copy = new Vector3<double>(v);
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<Vector3<double>*>(p); });
-  return nb::cast(nb::ndarray<nb::numpy, double>(copy->data(), {3}, owner));
-}
-
 /// The per-body quantities of the workspace as (num_bodies, ...) views (row-major shapes of
 /// column-major Eigen storage).
 template <class T>
@@ -25,13 +18,6 @@ ResultArray per_body(const std::vector<T>& v, std::initializer_list<std::size_t>
   k = 1;
   for (std::int64_t s : strides) st[k++] = s;
   return ResultArray(v.data()->data(), 1 + tail.size(), shape, nb::handle(), st);
-}
-
-void check_body(const PyModel& m, int body) {
-  if (body < 0 || body >= m.model().num_bodies())
-    throw nb::index_error(("body: " + std::to_string(body) + " is not a body of this model (0.." +
-                           std::to_string(m.model().num_bodies() - 1) + ")")
-                              .c_str());
 }
 
 }  // namespace
@@ -96,13 +82,15 @@ void bind_kinematics(nb::module_& m) {
         "call needs first.");
   m.def("center_of_mass", [](const PyModel& model, const PyData& w) {
           w.check(model);
-          return fresh(center_of_mass(model.model(), w.kin));
+          w.results->com = center_of_mass(model.model(), w.kin);
+          return returned<Array>(w.com);
         }, "model"_a, "data"_a, "The system's centre of mass (3, inertial, m), after forward_kinematics. SPART: Center_of_Mass.");
   m.def("point_on_body", [](const PyModel& model, const PyData& w, int body, ArrayLike point) {
           w.check(model);
           check_body(model, body);
           const Input p = input(point, "point", 3);
-          return fresh(point_on_body(w.kin, body, Vector3<double>(p.vec())));
+          w.results->point = point_on_body(w.kin, body, Vector3<double>(p.vec()));
+          return returned<Array>(w.point);
         }, "model"_a, "data"_a, "body"_a, "point"_a,
         "Inertial position (3) of a point given in body `body`'s CoM frame (a tool tip), after forward_kinematics.");
   m.def("jacobian", [](const PyModel& model, PyData& w, int body, ArrayLike point) {
@@ -135,12 +123,14 @@ void bind_kinematics(nb::module_& m) {
         }, "model"_a, "data"_a, "Ndot, the time derivative of N, after velocities (SPART: NOCdot).");
   m.def("linear_momentum", [](const PyModel& model, const PyData& w) {
           w.check(model);
-          return fresh(linear_momentum(model.model(), w.kin));
+          w.results->linear_momentum = linear_momentum(model.model(), w.kin);
+          return returned<Array>(w.linear_momentum);
         }, "model"_a, "data"_a, "The system's linear momentum (3, inertial, kg m/s), after velocities.");
   m.def("angular_momentum", [](const PyModel& model, const PyData& w, ArrayLike point) {
           w.check(model);
           const Input p = input(point, "point", 3);
-          return fresh(angular_momentum(model.model(), w.kin, p.vec()));
+          w.results->angular_momentum = angular_momentum(model.model(), w.kin, p.vec());
+          return returned<Array>(w.angular_momentum);
         }, "model"_a, "data"_a, "point"_a,
         "The angular momentum about the fixed inertial point `point` (3, inertial, kg m^2/s), after update_kinematics.");
   m.def("kinetic_energy", [](const PyModel& model, const PyData& w) {

@@ -131,6 +131,7 @@ PyData::PyData(const PyModel& m)
   r.x_next.setZero(state_size(num_coordinates));
   r.A.setZero(nx, nx);
   r.B.setZero(nx, nu);
+  for (Eigen::VectorXd* v : {&r.com, &r.point, &r.linear_momentum, &r.angular_momentum}) v->setZero(3);
   // every array holds the capsule, the capsule the buffers
   nb::capsule owner(new std::shared_ptr<Results>(results),
                     [](void* p) noexcept { delete static_cast<std::shared_ptr<Results>*>(p); });
@@ -142,6 +143,8 @@ PyData::PyData(const PyModel& m)
   id_dq = view(r.id_dq, owner); id_du = view(r.id_du, owner); id_dudot = view(r.id_dudot, owner);
   fd_dq = view(r.fd_dq, owner); fd_du = view(r.fd_du, owner); fd_dtau = view(r.fd_dtau, owner);
   x_next = view(r.x_next, owner); A = view(r.A, owner); B = view(r.B, owner);
+  com = view(r.com, owner); point = view(r.point, owner);
+  linear_momentum = view(r.linear_momentum, owner); angular_momentum = view(r.angular_momentum, owner);
   id_out = nb::make_tuple(tau0, taum);
   fid_out = nb::make_tuple(fid_u0dot, fid_taum);
   fd_out = nb::make_tuple(u0dot, umdot);
@@ -152,21 +155,83 @@ PyData::PyData(const PyModel& m)
   linearization_out = nb::make_tuple(x_next, A, B);
 }
 
-void PyData::check(const PyModel& m) const {
-  if (m.model().num_bodies() != num_bodies || m.model().num_coordinates() != num_coordinates)
-    throw nb::value_error(("data: made for a model of " + std::to_string(num_bodies) + " bodies and " +
-                           std::to_string(num_coordinates) + " coordinates, called with one of " +
+void check_sizes(const char* who, int bodies, int coordinates, const PyModel& m) {
+  if (m.model().num_bodies() != bodies || m.model().num_coordinates() != coordinates)
+    throw nb::value_error((std::string(who) + ": made for a model of " + std::to_string(bodies) + " bodies and " +
+                           std::to_string(coordinates) + " coordinates, called with one of " +
                            std::to_string(m.model().num_bodies()) + " and " + std::to_string(m.model().num_coordinates()))
                               .c_str());
 }
 
+void PyData::check(const PyModel& m) const { check_sizes("data", num_bodies, num_coordinates, m); }
+
+void check_body(const PyModel& m, int body) {
+  if (body < 0 || body >= m.model().num_bodies())
+    throw nb::index_error(("body: " + std::to_string(body) + " is not a body of this model (0.." +
+                           std::to_string(m.model().num_bodies() - 1) + ")")
+                              .c_str());
+}
+
 }  // namespace spart::python
+
+// The module's own heap use, counted (tests/python/test_no_allocation.py): on Linux the linker
+// routes the module's calls of malloc and operator new here (-Wl,--wrap, src/python/CMakeLists.txt),
+// the extension's C++ code and nanobind's alike; Python's and numpy's allocations are not counted.
+#ifdef SPART_COUNT_HEAP_CALLS
+#include <atomic>
+#include <cstddef>
+#include <new>
+namespace {
+std::atomic<unsigned long long> heap_calls{0};
+}
+extern "C" {
+void* __real_malloc(std::size_t);
+void* __real_calloc(std::size_t, std::size_t);
+void* __real_realloc(void*, std::size_t);
+int __real_posix_memalign(void**, std::size_t, std::size_t);
+void* __real__Znwm(std::size_t);
+void* __real__Znam(std::size_t);
+void* __real__ZnwmSt11align_val_t(std::size_t, std::align_val_t);
+void* __wrap_malloc(std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real_malloc(n);
+}
+void* __wrap_calloc(std::size_t k, std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real_calloc(k, n);
+}
+void* __wrap_realloc(void* p, std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real_realloc(p, n);
+}
+int __wrap_posix_memalign(void** p, std::size_t a, std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real_posix_memalign(p, a, n);
+}
+void* __wrap__Znwm(std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real__Znwm(n);
+}
+void* __wrap__Znam(std::size_t n) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real__Znam(n);
+}
+void* __wrap__ZnwmSt11align_val_t(std::size_t n, std::align_val_t a) {
+  heap_calls.fetch_add(1, std::memory_order_relaxed);
+  return __real__ZnwmSt11align_val_t(n, a);
+}
+}
+#endif
 
 NB_MODULE(_spart, m) {
   using namespace spart::python;
   m.doc() = "spart's C++ library (runtime-sized models, float64); use it through the `spart` package.";
   m.attr("__version__") = spart::version;
   set_ndarray_type(nb::module_::import_("numpy").attr("ndarray"));
+#ifdef SPART_COUNT_HEAP_CALLS
+  m.def("_heap_calls", [] { return heap_calls.load(std::memory_order_relaxed); },
+        "Heap allocations the module's C++ code made so far (malloc and operator new; Linux builds).");
+#endif
   static nb::exception<ModelError> model_error(m, "ModelError", PyExc_ValueError);
   static nb::exception<DynamicsError> dynamics_error(m, "DynamicsError", PyExc_ArithmeticError);
   model_warning = PyErr_NewExceptionWithDoc("spart._spart.ModelWarning",

@@ -7,12 +7,6 @@ namespace {
 
 using Index = Eigen::Index;
 
-nb::ndarray<nb::numpy, double> new_vector(Index size) {
-  auto* v = new Eigen::VectorXd(size);
-  nb::capsule owner(v, [](void* p) noexcept { delete static_cast<Eigen::VectorXd*>(p); });
-  return nb::ndarray<nb::numpy, double>(v->data(), {std::size_t(size)}, owner);
-}
-
 /// The loads of a step, into forces (held by the caller): None is zero.
 void set_forces(const PyData& w, ArrayLike taum, ArrayLike tau0, ArrayLike wF0, ArrayLike wFm,
                 const ForceFrames& frames, ForcesX& f) {
@@ -56,7 +50,7 @@ void bind_simulation(nb::module_& m) {
           s.joint_positions = input(qm, "qm", n).vec();
           if (!u0.is_none()) s.base_velocity = input(u0, "u0", 6).vec();
           if (!um.is_none()) s.joint_rates = input(um, "um", n).vec();
-          auto x = new_vector(state_size(n));
+          auto x = new_array<double>({std::size_t(state_size(n))});
           state_to_vector(s, n, Eigen::Map<Eigen::VectorXd>(x.data(), state_size(n)));
           return x;
         }, "model"_a, "R0"_a, "r0"_a, "qm"_a, "u0"_a = nb::none(), "um"_a = nb::none(),
@@ -70,7 +64,7 @@ void bind_simulation(nb::module_& m) {
           auto* R = new Eigen::Matrix<double, 3, 3, Eigen::RowMajor>(s.base_attitude.normalized().toRotationMatrix());
           nb::capsule owner(R, [](void* p) noexcept { delete static_cast<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>*>(p); });
           auto part = [](const auto& v) {
-            auto out = new_vector(Index(v.size()));
+            auto out = new_array<double>({std::size_t(v.size())});
             Eigen::Map<Eigen::VectorXd>(out.data(), Index(v.size())) = v;
             return out;
           };
@@ -92,7 +86,7 @@ void bind_simulation(nb::module_& m) {
                                 ? p.plant.step(p.model.model(), p.state, h, p.forces)
                                 : p.plant.step_semi_implicit_euler(p.model.model(), p.state, h, p.forces);
             if (!ok) throw DynamicsError("Plant.step failed: forward dynamics failed at a stage (a non-finite state or force, or a joint that moves no inertia)");
-            auto out = new_vector(state_size(n));
+            auto out = new_array<double>({std::size_t(state_size(n))});
             state_to_vector(p.state, n, Eigen::Map<Eigen::VectorXd>(out.data(), state_size(n)));
             return out;
           }, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(), "wFm"_a = nb::none(),

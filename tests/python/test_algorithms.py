@@ -93,7 +93,7 @@ def test_jacobian_against_finite_differences_of_the_point(system):
         points = []
         for s in (1, -1):
             spart.forward_kinematics(model, data, *moved(state, s * delta)[:3])
-            points.append(spart.point_on_body(model, data, body, local))
+            points.append(spart.point_on_body(model, data, body, local).copy())
         v = (points[0] - points[1]) / (2 * h)
         # central differences: error ~ h^2 |p'''| ~ 1e-12 m/s; round-off ~ 1e-16 / 1e-6 = 1e-10
         assert np.abs(J[3:, k] - v).max() < 1e-8, k

@@ -433,3 +433,33 @@ def test_warnings_and_errors_of_the_loader():
     assert all(issubclass(w.category, spart.ModelWarning) for w in caught)
     with pytest.raises(spart.ModelError):
         compat.urdf2robot(str(REFERENCE / "no_such_file.urdf"))
+
+
+def test_attitude_conversions_follow_spart_conventions(rng):
+    """SPART's DCMs are the transpose of the rotation (docs/conventions.md): Euler_DCM(e, a) is
+    exp([e x] a)^T, quat_DCM of [e sin(a/2); cos(a/2)] is the same, and each inverse returns
+    what it was given."""
+    from spart import compat
+
+    for _ in range(5):
+        e = rng.normal(size=3)
+        e /= np.linalg.norm(e)
+        a = rng.uniform(0.1, 3.0)
+        K = compat.SkewSym(e)
+        R = np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
+        C = compat.Euler_DCM(e, a)
+        np.testing.assert_allclose(C, R.T, rtol=0, atol=1e-14)
+        q = np.r_[e * np.sin(a / 2), np.cos(a / 2)]
+        np.testing.assert_allclose(compat.quat_DCM(q), C, rtol=0, atol=1e-14)
+        back = compat.DCM_quat(C)
+        assert back.shape == (4, 1)
+        np.testing.assert_allclose(back.ravel() * np.sign(back[3, 0]), q * np.sign(q[3]), rtol=0, atol=1e-14)
+        angles = rng.uniform(-1, 1, 3)
+        for forward, inverse in ((compat.Angles321_DCM, compat.DCM_Angles321), (compat.Angles123_DCM, compat.DCM_Angles123)):
+            D = forward(angles)
+            np.testing.assert_allclose(D @ D.T, np.eye(3), rtol=0, atol=1e-14)
+            np.testing.assert_allclose(inverse(D).ravel(), angles, rtol=0, atol=1e-13)
+    # 3-2-1 with angles [phi (x); theta (y); psi (z)]: psi about z alone is the z turn's transpose
+    psi = 0.3
+    Rz = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+    np.testing.assert_allclose(compat.Angles321_DCM([0, 0, psi]), Rz.T, rtol=0, atol=1e-15)
