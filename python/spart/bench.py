@@ -16,7 +16,16 @@ kinematics updated by `update_kinematics` first, which is timed with them):
     fd              update_kinematics + forward_dynamics       | aba
     id_derivatives  update_kinematics + ..._derivatives        | computeRNEADerivatives
     fd_derivatives  update_kinematics + ..._derivatives        | computeABADerivatives
-    overhead        fd on one_body                             | aba on a free-flyer alone
+    overhead        inverse_dynamics alone on one_body         | rnea on a free-flyer alone
+
+Rollouts (per plant step, RK4 at 1 kHz, chain7 and kuka_iiwa), reported with `library` spart
+unless said:
+
+    rollout           spart.rollout of 1 state, 1 thread (from Python, the whole call)
+    rollout_cpp_loop  the same steps in a plain C++ loop (no states stored): the reference
+    rollout_4x1       4 states on 1 thread   | rollout_4x2   4 states on 2 threads (per step of all)
+    python_loop       a Python loop of RK4 (numpy) on pin.aba (library pinocchio), and on
+                      spart.forward_dynamics (library spart)
 
 Rounds interleave the libraries; a round times K calls and reports the mean per call; min_ns and
 median_ns are over the rounds. --json prints {"results": [{"model", "algo", "library", "min_ns",
@@ -130,9 +139,13 @@ def spart_calls(model):
         uk(model, d, R0, r0, qm, u0, um)
         fdd(model, d, t0, tm)
 
+    def overhead():  # one call: the binding's own cost on a model with next to nothing to compute
+        idyn(model, d, a0, am)
+
     fk(model, d, R0, r0, qm)
-    tip = spart.point_on_body(model, d, last, np.zeros(3))
-    return dict(kinematics=kinematics, jacobian=jacobian, H=H, id=id_, fd=fd, id_derivatives=id_derivatives,
+    tip = spart.point_on_body(model, d, last, np.zeros(3)).copy()
+    uk(model, d, R0, r0, qm, u0, um)
+    return dict(overhead=overhead, kinematics=kinematics, jacobian=jacobian, H=H, id=id_, fd=fd, id_derivatives=id_derivatives,
                 fd_derivatives=fd_derivatives)
 
 
@@ -205,6 +218,73 @@ def pinocchio_calls(pin, model):
                 fd_derivatives=lambda: ad(pm, pd, q, v, tau))
 
 
+# --- rollouts -------------------------------------------------------------------------------
+def rollout_cases(pin, name, model, steps):
+    """(model, algo, library, f, per): f() runs `per` plant steps (the time is reported per step)."""
+    n = model.num_coordinates
+    s = state(model)
+    x0 = spart.state_vector(model, s["R0"], s["r0"], s["qm"], s["u0"], s["um"])
+    h = 1e-3
+    taum = np.tile(s["tau"][6:] * 0.1, (1, steps, 1))
+    four_x0, four_taum = np.stack([x0] * 4), np.concatenate([taum] * 4)
+    loop = spart._spart._plant_loop_seconds
+    cases = [
+        (name, "rollout", "spart", lambda: spart.rollout(model, x0[None], taum, h, threads=1), steps),
+        (name, "rollout_cpp_loop", "spart", lambda: loop(model, x0, taum[0], h), steps),
+        (name, "rollout_4x1", "spart", lambda: spart.rollout(model, four_x0, four_taum, h, threads=1), 4 * steps),
+        (name, "rollout_4x2", "spart", lambda: spart.rollout(model, four_x0, four_taum, h, threads=2), 4 * steps),
+    ]
+    # RK4 in Python (u0 = [w (base frame); r0dot], quaternion q' = q (0, w) / 2), spart's dynamics
+    data = spart.Data(model)
+    tau0 = np.zeros(6)
+
+    def spart_rate(R0, r0, qm, u0, um, tm):
+        spart.update_kinematics(model, data, R0, r0, qm, u0, um)
+        a0, am = spart.forward_dynamics(model, data, tau0, tm)
+        return a0.copy(), am.copy()
+
+    def python_loop_spart():
+        R0, r0, qm, u0, um = s["R0"].copy(), s["r0"].copy(), s["qm"].copy(), s["u0"].copy(), s["um"].copy()
+        tm = taum[0, 0]
+        for _ in range(python_steps):
+            # one RK4 step in the configuration's tangent, the base turned by exp([h w x])
+            k1 = spart_rate(R0, r0, qm, u0, um, tm)
+            k2 = spart_rate(R0, r0 + h / 2 * u0[3:], qm + h / 2 * um, u0 + h / 2 * k1[0], um + h / 2 * k1[1], tm)
+            k3 = spart_rate(R0, r0 + h / 2 * u0[3:], qm + h / 2 * um, u0 + h / 2 * k2[0], um + h / 2 * k2[1], tm)
+            k4 = spart_rate(R0, r0 + h * u0[3:], qm + h * um, u0 + h * k3[0], um + h * k3[1], tm)
+            r0 = r0 + h * u0[3:]
+            qm = qm + h * um
+            u0 = u0 + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+            um = um + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+
+    python_steps = max(1, steps // 20)
+    cases.append((name, "python_loop", "spart", python_loop_spart, python_steps))
+    if pin:
+        pm, joint, v_index = pinocchio_model(pin, model)
+        pd = pm.createData()
+        q = np.zeros(pm.nq)
+        q[0:3] = s["r0"]
+        q[3:7] = pin.Quaternion(s["R0"]).coeffs()
+        q[7 + np.asarray(v_index, dtype=int) - 6] = s["qm"]
+        v = np.zeros(pm.nv)
+        tau = np.zeros(pm.nv)
+        tau[np.asarray(v_index, dtype=int)] = taum[0, 0]
+        aba, integrate = pin.aba, pin.integrate
+
+        def python_loop_pin():
+            qq, vv = q.copy(), v.copy()
+            for _ in range(python_steps):
+                k1 = aba(pm, pd, qq, vv, tau).copy()
+                k2 = aba(pm, pd, integrate(pm, qq, h / 2 * vv), vv + h / 2 * k1, tau).copy()
+                k3 = aba(pm, pd, integrate(pm, qq, h / 2 * (vv + h / 2 * k1)), vv + h / 2 * k2, tau).copy()
+                k4 = aba(pm, pd, integrate(pm, qq, h * (vv + h / 2 * k2)), vv + h * k3, tau).copy()
+                qq = integrate(pm, qq, h * (vv + h / 6 * (k1 + k2 + k3)))
+                vv = vv + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+        cases.append((name, "python_loop", "pinocchio", python_loop_pin, python_steps))
+    return cases
+
+
 # --- timing ---------------------------------------------------------------------------------
 def per_call_ns(f, calls):
     start = time.perf_counter_ns()
@@ -213,7 +293,7 @@ def per_call_ns(f, calls):
     return (time.perf_counter_ns() - start) / calls
 
 
-def run(rounds=7, calls=2000, pattern=None, with_pinocchio=True):
+def run(rounds=7, calls=2000, pattern=None, with_pinocchio=True, with_rollouts=True, rollout_steps=2000):
     pin = None
     if with_pinocchio:
         try:
@@ -230,17 +310,27 @@ def run(rounds=7, calls=2000, pattern=None, with_pinocchio=True):
             if algo in theirs:
                 cases.append((name, algo, "pinocchio", theirs[algo]))
     one = one_body_model()
-    cases.append(("one_body", "overhead", "spart", spart_calls(one)["fd"]))
+    cases.append(("one_body", "overhead", "spart", spart_calls(one)["overhead"]))
     if pin:
-        cases.append(("one_body", "overhead", "pinocchio", pinocchio_calls(pin, one)["fd"]))
+        cases.append(("one_body", "overhead", "pinocchio", pinocchio_calls(pin, one)["id"]))
+    cases = [c + (1,) for c in cases]  # (model, algo, library, f, steps per call)
+    if with_rollouts:
+        for name, model in models.items():
+            cases += rollout_cases(pin, name, model, rollout_steps)
     if pattern:
         cases = [c for c in cases if re.search(pattern, f"{c[0]}/{c[1]}/{c[2]}")]
     times = {c[:3]: [] for c in cases}
+
+    def time_case(c, k):
+        if c[1] == "rollout_cpp_loop":  # timed in C++
+            return c[3]() * 1e9 / c[4]
+        return per_call_ns(c[3], k) / c[4]
+
     for c in cases:
-        per_call_ns(c[3], max(1, calls // 10))  # warm-up
+        time_case(c, 1 if c[4] > 1 else max(1, calls // 10))  # warm-up
     for _ in range(rounds):
         for c in cases:  # interleaved: each round times every case once
-            times[c[:3]].append(per_call_ns(c[3], calls))
+            times[c[:3]].append(time_case(c, 1 if c[4] > 1 else calls))
     results = [dict(model=m, algo=a, library=lib, min_ns=min(t), median_ns=statistics.median(t))
                for (m, a, lib), t in times.items()]
     return results, (pin.__version__ if pin else None)
@@ -253,10 +343,15 @@ def main(argv=None):
     parser.add_argument("--calls", type=int, default=2000, help="calls per round and case (default 2000)")
     parser.add_argument("--filter", default=None, help="regular expression on MODEL/ALGO/LIBRARY")
     parser.add_argument("--no-pinocchio", action="store_true", help="time spart alone")
+    parser.add_argument("--no-rollouts", action="store_true", help="leave out the rollouts")
+    parser.add_argument("--steps", type=int, default=2000, help="plant steps per rollout (default 2000)")
     args = parser.parse_args(argv)
     if args.rounds < 1 or args.calls < 1:
         parser.error("--rounds and --calls must be at least 1")
-    results, pin_version = run(args.rounds, args.calls, args.filter, not args.no_pinocchio)
+    if args.steps < 20:
+        parser.error("--steps must be at least 20")
+    results, pin_version = run(args.rounds, args.calls, args.filter, not args.no_pinocchio, not args.no_rollouts,
+                               args.steps)
     machine = dict(python=platform.python_version(), machine=platform.machine(), processor=platform.processor(),
                    cpus=os.cpu_count(), spart=spart.__version__, pinocchio=pin_version, numpy=np.__version__)
     if args.json:
@@ -272,7 +367,7 @@ def main(argv=None):
         ratio = f"{r['min_ns'] / p['min_ns']:.2f}" if p else ""
         pins = f"{p['min_ns']:10.0f} {p['median_ns']:10.0f}" if p else f"{'':10} {'':10}"
         print(f"{m:10} {a:16} {r['min_ns']:10.0f} {r['median_ns']:10.0f} {pins} {ratio:>6}")
-    print("(ns per call from Python; ratio = spart min / Pinocchio min)")
+    print("(ns per call from Python, per plant step for the rollouts; ratio = spart min / Pinocchio min)")
     return 0
 
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -155,6 +156,29 @@ void bind_batch(nb::module_& m) {
         "(B,): the step at which row b's forward dynamics failed or its state stopped being finite, -1 if none; "
         "that row is NaN after it, the other rows are not affected). On `threads` C++ threads (0: one per core) "
         "with the GIL released; the result is the same for any thread count, to the bit.");
+
+  m.def("_plant_loop_seconds", [](const PyModel& model, ArrayLike x0, ArrayLike taum, double h) {
+          // the steps of rollout(x0[None], taum[None], h) in a plain C++ loop (python -m spart.bench)
+          const int n = model.model().num_coordinates();
+          const Input x = input(x0, "x0", state_size(n));
+          const Block u = block(taum, "taum", {-1, long(n)});
+          const ModelXd& mdl = model.model();
+          PlantX plant(mdl);
+          ForcesX forces(mdl);
+          StateX s(n);
+          state_from_vector(x.vec(), n, s);
+          nb::gil_scoped_release release;
+          const auto start = std::chrono::steady_clock::now();
+          bool ok = true;
+          for (std::size_t t = 0; t < u.shape[0]; ++t) {
+            forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + Index(t) * n, n);
+            ok = plant.step(mdl, s, h, forces) && ok;
+          }
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          return ok ? seconds : std::numeric_limits<double>::quiet_NaN();
+        }, "model"_a, "x0"_a, "taum"_a, "h"_a,
+        "Seconds for the plant steps from x0 under taum (T x n) in a C++ loop, without storing the states "
+        "(NaN if a step failed): the reference python -m spart.bench sets a rollout against.");
 
   m.def("forward_dynamics_batch", [](const PyModel& model, ArrayLike x, ArrayLike tau, int threads) {
           const int n = model.model().num_coordinates();

@@ -2,6 +2,10 @@
 // H^-1, and the derivatives of inverse and forward dynamics; the force frames.
 #include "common.hpp"
 
+#include <nanobind/stl/optional.h>
+
+#include <optional>
+
 namespace spart::python {
 namespace {
 
@@ -70,7 +74,8 @@ void bind_dynamics(nb::module_& m) {
         }, "model"_a, "data"_a,
         "C ((6 + n) x (6 + n)), the convective inertia: H udot + C u = tau. After update_kinematics. SPART: CIM.");
   m.def("inverse_dynamics", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot, ArrayLike wF0,
-                               ArrayLike wFm, const ForceFrames& frames) {
+                               ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
@@ -79,13 +84,14 @@ void bind_dynamics(nb::module_& m) {
           });
           return returned<Pair>(w.id_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
-        "frames"_a = ForceFrames{},
+        "frames"_a = nb::none(),
         "(tau0 (6), taum (n)): the generalized forces that give the accelerations u0dot, umdot with the external "
         "wrenches wF0 (6, [torque; force] at the base CoM) and wFm (6 x num_links, one column per link), by the "
         "O(n) recursive Newton-Euler (flying base). After update_kinematics. Non-finite input gives non-finite "
         "output. SPART: ID.");
   m.def("floating_inverse_dynamics", [](const PyModel& model, PyData& w, ArrayLike umdot, ArrayLike wF0,
-                                        ArrayLike wFm, const ForceFrames& frames) {
+                                        ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const Input b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
@@ -95,12 +101,13 @@ void bind_dynamics(nb::module_& m) {
           });
           require(ok, "floating_inverse_dynamics");
           return returned<Pair>(w.fid_out);
-        }, "model"_a, "data"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(), "frames"_a = ForceFrames{},
+        }, "model"_a, "data"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(), "frames"_a = nb::none(),
         "(u0dot (6), taum (n)): the base's acceleration and the joint forces of a free-floating base (no base "
         "force) for the joint accelerations umdot. After update_kinematics. Raises spart.DynamicsError where the "
         "C++ call returns false (a singular base inertia, non-finite input). SPART: Floating_ID.");
   m.def("forward_dynamics", [](const PyModel& model, PyData& w, ArrayLike tau0, ArrayLike taum, ArrayLike wF0,
-                               ArrayLike wFm, const ForceFrames& frames) {
+                               ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
@@ -111,7 +118,7 @@ void bind_dynamics(nb::module_& m) {
           require(ok, "forward_dynamics");
           return returned<Pair>(w.fd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
-        "frames"_a = ForceFrames{},
+        "frames"_a = nb::none(),
         "(u0dot (6), umdot (n)): the accelerations under the base generalized force tau0 = [torque (base frame); "
         "force] and joint forces taum, with the wrenches wF0, wFm, by the O(n) articulated-body recursion "
         "(DeNOC). After update_kinematics. Raises spart.DynamicsError where the C++ call returns false (non-finite "
@@ -123,7 +130,8 @@ void bind_dynamics(nb::module_& m) {
           return returned<Array>(w.Hinv);
         }, "model"_a, "data"_a, "H^-1 ((6 + n) x (6 + n)) in O(n^2) from the articulated inertias, after update_kinematics.");
   m.def("inverse_dynamics_derivatives", [](const PyModel& model, PyData& w, ArrayLike u0dot, ArrayLike umdot,
-                                           ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames) {
+                                           ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
@@ -134,12 +142,13 @@ void bind_dynamics(nb::module_& m) {
           });
           return returned<Triple>(w.idd_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
-        "frames"_a = ForceFrames{},
+        "frames"_a = nb::none(),
         "(dtau_dq, dtau_du, dtau_dudot), each (6 + n) x (6 + n): the derivatives of inverse_dynamics' [tau0; taum] "
         "with respect to the configuration's tangent [dtheta (base frame); dr0; dqm], u and udot "
         "(docs/dynamics.md). After update_kinematics.");
   m.def("forward_dynamics_derivatives", [](const PyModel& model, PyData& w, ArrayLike tau0, ArrayLike taum,
-                                           ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames) {
+                                           ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
@@ -151,7 +160,7 @@ void bind_dynamics(nb::module_& m) {
           require(ok, "forward_dynamics_derivatives");
           return returned<Triple>(w.fdd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
-        "frames"_a = ForceFrames{},
+        "frames"_a = nb::none(),
         "(dudot_dq, dudot_du, dudot_dtau), each (6 + n) x (6 + n): the derivatives of forward_dynamics' [u0dot; "
         "umdot] with respect to the configuration's tangent, u and [tau0; taum]. After update_kinematics. Raises "
         "spart.DynamicsError as forward_dynamics.");

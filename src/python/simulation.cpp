@@ -2,6 +2,10 @@
 // linearization (A, B).
 #include "common.hpp"
 
+#include <nanobind/stl/optional.h>
+
+#include <optional>
+
 namespace spart::python {
 namespace {
 
@@ -77,7 +81,8 @@ void bind_simulation(nb::module_& m) {
                       "Build it once per model; step() allocates nothing on the C++ side.")
       .def(nb::init<const PyModel&>(), "model"_a)
       .def("step", [](PyPlant& p, ArrayLike x, double h, ArrayLike taum, ArrayLike tau0, ArrayLike wF0,
-                      ArrayLike wFm, const ForceFrames& frames, StepIntegrator integrator) {
+                      ArrayLike wFm, std::optional<ForceFrames> frames_arg, StepIntegrator integrator) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
             const int n = p.model.model().num_coordinates();
             const Input in = input(x, "x", state_size(n));
             set_forces(p.layout, taum, tau0, wF0, wFm, frames, p.forces);
@@ -90,12 +95,13 @@ void bind_simulation(nb::module_& m) {
             state_to_vector(p.state, n, Eigen::Map<Eigen::VectorXd>(out.data(), state_size(n)));
             return out;
           }, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(), "wFm"_a = nb::none(),
-          "frames"_a = ForceFrames{}, "integrator"_a = StepIntegrator::rk4,
+          "frames"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
           "The state (a new array) after one step of h seconds from the flat state x with the loads held "
           "(zero-order hold; None is zero). Raises spart.DynamicsError when forward dynamics fails at a stage.");
 
   m.def("linearize_step", [](const PyModel& model, PyData& w, ArrayLike x, double h, ArrayLike taum, ArrayLike tau0,
-                             ArrayLike wF0, ArrayLike wFm, const ForceFrames& frames, StepIntegrator integrator) {
+                             ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg, StepIntegrator integrator) {
+          const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           const int n = w.num_coordinates;
           const Input in = input(x, "x", state_size(n));
@@ -108,7 +114,7 @@ void bind_simulation(nb::module_& m) {
           state_to_vector(next, n, r.x_next);
           return returned<Triple>(w.linearization_out);
         }, "model"_a, "data"_a, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(),
-        "wFm"_a = nb::none(), "frames"_a = ForceFrames{}, "integrator"_a = StepIntegrator::rk4,
+        "wFm"_a = nb::none(), "frames"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
         "(x_next (13 + 2 n), A ((12 + 2 n)^2), B ((12 + 2 n) x (6 + n))): one plant step from x and its "
         "linearization in the state's tangent [dtheta (base frame); dr0; dqm; du0; dum] and the inputs [tau0; "
         "taum] (docs/simulation.md). Raises spart.DynamicsError when forward dynamics fails at a stage.");
