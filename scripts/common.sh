@@ -8,7 +8,8 @@ SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
 # The Python package (pyproject.toml, docs/python.md): Python's headers, venv and pip.
 SPART_PYTHON_PACKAGES=(python3 python3-dev python3-venv python3-pip)
 # What the package is built and tested with, from PyPI (pyproject.toml names the same ranges).
-SPART_PYTHON_REQUIREMENTS=("nanobind==3.1.*" "scikit-build-core==1.1.*" numpy pytest "pin==${SPART_PIN_VERSION:-4.1.0}")
+SPART_PYTHON_BUILD_REQUIREMENTS=("nanobind==3.1.*" "scikit-build-core==1.1.*" "numpy>=2")
+SPART_PYTHON_TEST_REQUIREMENTS=(pytest "pin==${SPART_PIN_VERSION:-4.1.0}")
 
 # The sanitizer build (debug-asan) and the fuzzers (tests/fuzz): clang with libFuzzer and the
 # sanitizer runtimes.
@@ -123,22 +124,34 @@ spart_build() {
 }
 
 # The Python package installed into build/python-venv (made when missing) from this checkout:
-# the build requirements from PyPI once, then `pip install --no-build-isolation .`, which builds
-# the extension in build/python/<wheel tag> (kept between runs, through the compiler cache).
-# SPART_PYTHON picks the interpreter (default python3).
+# its build requirements from PyPI once, then `pip install --no-build-isolation .`, which builds
+# the extension in build/python/<wheel tag> (kept between runs, through the compiler cache). The
+# test requirements (pytest, Pinocchio's `pin`: the larger download) install meanwhile, beside
+# the compile. SPART_PYTHON picks the interpreter (default python3).
 spart_python_install() {
-  local venv=build/python-venv python=${SPART_PYTHON:-python3}
+  local venv=build/python-venv python=${SPART_PYTHON:-python3} tests=
   spart_install "${SPART_PYTHON_PACKAGES[@]}"
   if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv" || { echo "spart: $python -m venv $venv failed" >&2; return 1; }
   fi
-  if ! "$venv/bin/python" -c "import nanobind, scikit_build_core, numpy, pytest, pinocchio" 2>/dev/null; then
-    echo "spart: installing ${SPART_PYTHON_REQUIREMENTS[*]} into $venv (PyPI)"
-    "$venv/bin/pip" install -q --disable-pip-version-check "${SPART_PYTHON_REQUIREMENTS[@]}" ||
+  local pip=("$venv/bin/pip" install -q --disable-pip-version-check)
+  if ! "$venv/bin/python" -c "import nanobind, scikit_build_core, numpy" 2>/dev/null; then
+    echo "spart: installing ${SPART_PYTHON_BUILD_REQUIREMENTS[*]} into $venv (PyPI)"
+    "${pip[@]}" "${SPART_PYTHON_BUILD_REQUIREMENTS[@]}" ||
       { echo "spart: pip install into $venv failed (no access to PyPI?)" >&2; return 1; }
   fi
-  "$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation . ||
-    { echo "spart: building the Python package failed" >&2; return 1; }
+  if ! "$venv/bin/python" -c "import pytest, pinocchio" 2>/dev/null; then
+    echo "spart: installing ${SPART_PYTHON_TEST_REQUIREMENTS[*]} into $venv (PyPI), beside the build"
+    "${pip[@]}" "${SPART_PYTHON_TEST_REQUIREMENTS[@]}" &
+    tests=$!
+  fi
+  local built=0
+  "${pip[@]}" --no-build-isolation . || built=$?
+  if [ -n "$tests" ] && ! wait "$tests"; then
+    echo "spart: pip install ${SPART_PYTHON_TEST_REQUIREMENTS[*]} failed (no access to PyPI?)" >&2
+    return 1
+  fi
+  [ "$built" -eq 0 ] || { echo "spart: building the Python package failed" >&2; return 1; }
 }
 
 # Run CTest: spart_ctest NAME CTEST-ARGUMENTS... (NAME names the run). In the foreground here;

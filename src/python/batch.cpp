@@ -2,6 +2,7 @@
 // and inverse dynamics over many states, on C++ threads with the GIL released. Each row is
 // computed by one thread alone, start to end, so results do not depend on the thread count.
 #include "common.hpp"
+#include "controllers.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -156,6 +157,96 @@ void bind_batch(nb::module_& m) {
         "(B,): the step at which row b's forward dynamics failed or its state stopped being finite, -1 if none; "
         "that row is NaN after it, the other rows are not affected). On `threads` C++ threads (0: one per core) "
         "with the GIL released; the result is the same for any thread count, to the bit.");
+
+  m.def("rollout_computed_torque", [](const PyModel& model, ArrayLike x0, const PyTorque& controller, ArrayLike q_des,
+                                      double h, ArrayLike qdot_des, ArrayLike qddot_des, int control_every,
+                                      StepIntegrator integrator, int threads) {
+          controller.sizes.check("rollout_computed_torque: the controller", model);
+          const int n = model.model().num_coordinates();
+          const Index nx = state_size(n);
+          const Block x = block(x0, "x0", {-1, long(nx)});
+          const Index rows = Index(x.shape[0]);
+          const Block qd = block(q_des, "q_des", {long(rows), -1, long(n)});
+          const Index steps = Index(qd.shape[1]);
+          Block qdd, qddd;
+          const bool has_rate = !qdot_des.is_none(), has_acceleration = !qddot_des.is_none();
+          if (has_rate) qdd = block(qdot_des, "qdot_des", {long(rows), long(steps), long(n)});
+          if (has_acceleration) qddd = block(qddot_des, "qddot_des", {long(rows), long(steps), long(n)});
+          if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
+          if (control_every < 1)
+            throw nb::value_error(("control_every: expected 1 or more plant steps, got " + std::to_string(control_every)).c_str());
+          auto states = new_array<double>({std::size_t(rows), std::size_t(steps + 1), std::size_t(nx)});
+          auto torques = new_array<double>({std::size_t(rows), std::size_t(steps), std::size_t(n)});
+          auto ok = new_array<bool>({std::size_t(rows)});
+          auto failed_step = new_array<std::int64_t>({std::size_t(rows)});
+          double* out = states.data();
+          double* tau_out = torques.data();
+          bool* ok_out = ok.data();
+          std::int64_t* failed_out = failed_step.data();
+          const ModelXd& mdl = model.model();
+          const TorqueX& prototype = controller.controller;
+          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+            PlantX plant(mdl);
+            ForcesX forces(mdl);
+            StateX s(n);
+            KinematicsX kin(mdl);  // the controller's own, as on a flight computer
+            DynamicsX dyn(mdl);
+            TorqueX joints = prototype;  // each thread its own copy (its work buffers)
+            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
+            const Eigen::VectorXd none = Eigen::VectorXd::Zero(n);
+            for (Index r = first; r < last; ++r) {
+              double* row = out + r * (steps + 1) * nx;
+              Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
+              state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
+              std::int64_t failed_at = -1;
+              for (Index t = 0; t < steps && failed_at < 0; ++t) {
+                const Index at = (r * steps + t) * n;
+                if (t % control_every == 0) {
+                  // the state as the controller reads it (the plant's own state is not touched)
+                  update_kinematics(mdl, kin, s.base_attitude.normalized().toRotationMatrix(), s.base_position,
+                                    s.joint_positions, s.base_velocity, s.joint_rates);
+                  const Eigen::Map<const Eigen::VectorXd> target(qd.data + at, n);
+                  const bool control_ok =
+                      has_rate && has_acceleration
+                          ? joints(mdl, kin, dyn, s.joint_positions, target, Eigen::Map<const Eigen::VectorXd>(qdd.data + at, n),
+                                   Eigen::Map<const Eigen::VectorXd>(qddd.data + at, n), Vector6<double>::Zero(), zero)
+                      : has_rate
+                          ? joints(mdl, kin, dyn, s.joint_positions, target, Eigen::Map<const Eigen::VectorXd>(qdd.data + at, n),
+                                   none, Vector6<double>::Zero(), zero)
+                      : has_acceleration
+                          ? joints(mdl, kin, dyn, s.joint_positions, target, none,
+                                   Eigen::Map<const Eigen::VectorXd>(qddd.data + at, n), Vector6<double>::Zero(), zero)
+                          : joints(mdl, kin, dyn, s.joint_positions, target, none, none, Vector6<double>::Zero(), zero);
+                  forces.joints = joints.torques();
+                  if (!control_ok || !forces.joints.allFinite()) failed_at = t;
+                }
+                Eigen::Map<Eigen::VectorXd>(tau_out + at, n) = forces.joints;
+                Eigen::Map<Eigen::VectorXd> next(row + (t + 1) * nx, nx);
+                const bool step_ok = failed_at < 0 && (integrator == StepIntegrator::rk4
+                                                           ? plant.step(mdl, s, h, forces)
+                                                           : plant.step_semi_implicit_euler(mdl, s, h, forces));
+                state_to_vector(s, n, next);
+                if (!step_ok || !next.allFinite()) failed_at = t;
+                if (failed_at >= 0) {
+                  Eigen::Map<Eigen::VectorXd>(row + (t + 1) * nx, (steps - t) * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
+                  Eigen::Map<Eigen::VectorXd>(tau_out + at, (steps - t) * n).setConstant(std::numeric_limits<double>::quiet_NaN());
+                }
+              }
+              ok_out[r] = failed_at < 0;
+              failed_out[r] = failed_at;
+            }
+          });
+          return nb::make_tuple(states, torques, ok, failed_step);
+        }, "model"_a, "x0"_a, "controller"_a, "q_des"_a, "h"_a, "qdot_des"_a = nb::none(), "qddot_des"_a = nb::none(),
+        "control_every"_a = 1, "integrator"_a = StepIntegrator::rk4, "threads"_a = 0,
+        "Closed-loop rollouts with a spart.ComputedTorque in the loop: from each flat state x0[b] (B x (13 + 2 n)), "
+        "T plant steps of h seconds; every `control_every` steps the controller reads the state (its own "
+        "update_kinematics) and the reference q_des[b, t] (B x T x n; qdot_des, qddot_des the same shape, None: "
+        "zero) and its joint torques are held until the next control step (a free-floating base: no base force). "
+        "Returns (states (B x (T + 1) x (13 + 2 n)), taum (B x T x n, the torques held over each step), ok (B,), "
+        "failed_step (B,)): a row whose controller or plant step fails, or whose state stops being finite, is "
+        "flagged at that step and NaN after it, the others go on. Threads as rollout (each its own copy of the "
+        "controller); the same to the bit for any thread count.");
 
   m.def("_plant_loop_seconds", [](const PyModel& model, ArrayLike x0, ArrayLike taum, double h) {
           // the steps of rollout(x0[None], taum[None], h) in a plain C++ loop (python -m spart.bench)

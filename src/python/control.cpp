@@ -4,6 +4,7 @@
 // (keyword arguments of the constructor; options the C++ check() refuses raise ValueError with its
 // message), then called with (model, data, ...) after spart.update_kinematics of the measured state.
 #include "common.hpp"
+#include "controllers.hpp"
 
 #include <limits>
 #include <memory>
@@ -48,41 +49,6 @@ void require_finite(bool ok, const char* what) {
                         "no command");
 }
 
-using MapX = FloatingBaseJacobian<double, Dynamic, Dynamic>;
-using RmrcX = ResolvedMotionRate<double, Dynamic, Dynamic>;
-using ManeuverX = ReactionManeuver<double, Dynamic, Dynamic>;
-using TransposeX = TransposeJacobian<double, Dynamic, Dynamic>;
-using TorqueX = ComputedTorque<double, Dynamic, Dynamic>;
-
-struct PyMap {
-  explicit PyMap(const PyModel& m) : sizes(m), map(m.model()) {}
-  Sizes sizes;
-  MapX map;
-};
-struct PyRmrc {
-  PyRmrc(const PyModel& m, const RmrcX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  RmrcX::Options options;
-  RmrcX controller;
-};
-struct PyManeuver {
-  PyManeuver(const PyModel& m, const ManeuverX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  ManeuverX::Options options;
-  ManeuverX controller;
-};
-struct PyTranspose {
-  PyTranspose(const PyModel& m, const TransposeX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  TransposeX::Options options;
-  TransposeX controller;
-};
-struct PyTorque {
-  PyTorque(const PyModel& m, const TorqueX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  TorqueX::Options options;
-  TorqueX controller;
-};
 
 }  // namespace
 

@@ -53,8 +53,8 @@ void bind_dynamics(nb::module_& m) {
       .def(nb::init<>())
       .def("__init__", [](ForceFrames* f, ForceFrame base_force, ForceFrame wrenches) { new (f) ForceFrames{base_force, wrenches}; },
            "base_force"_a = ForceFrame::inertial, "wrenches"_a = ForceFrame::inertial)
-      .def_rw("base_force", &ForceFrames::base_force)
-      .def_rw("wrenches", &ForceFrames::wrenches)
+      .def_rw("base_force", &ForceFrames::base_force, "The frame of tau0's force part (the base's thrusters).")
+      .def_rw("wrenches", &ForceFrames::wrenches, "The frame of the external wrenches wF0 and wFm.")
       .def("__repr__", [](const ForceFrames& f) {
         auto name = [](ForceFrame x) { return x == ForceFrame::body ? "body" : "inertial"; };
         return std::string("spart.ForceFrames(base_force=") + name(f.base_force) + ", wrenches=" + name(f.wrenches) + ")";

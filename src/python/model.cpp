@@ -368,8 +368,9 @@ void bind_model(nb::module_& m) {
                      "here, never in a call) and pass it to each call. The arrays a call returns are the workspace's "
                      "own, read-only, and overwritten by the next call of the same function: copy() one to keep it.");
   data.def(nb::init<const PyModel&>(), "model"_a)
-      .def_prop_ro("num_bodies", [](const PyData& d) { return d.num_bodies; })
-      .def_prop_ro("num_coordinates", [](const PyData& d) { return d.num_coordinates; });
+      .def_prop_ro("num_bodies", [](const PyData& d) { return d.num_bodies; }, "Bodies of the model it was made for.")
+      .def_prop_ro("num_coordinates", [](const PyData& d) { return d.num_coordinates; },
+                   "Coordinates of the model it was made for.");
   bind_data_views(data);
 }
 

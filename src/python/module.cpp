@@ -234,6 +234,10 @@ NB_MODULE(_spart, m) {
 #endif
   static nb::exception<ModelError> model_error(m, "ModelError", PyExc_ValueError);
   static nb::exception<DynamicsError> dynamics_error(m, "DynamicsError", PyExc_ArithmeticError);
+  model_error.attr("__doc__") = "A model that cannot be built (a ValueError): the message names the element (link, joint, "
+                                "DH row, body) and, for malformed XML, the line.";
+  dynamics_error.attr("__doc__") = "A call whose C++ counterpart returned false (an ArithmeticError): a non-finite "
+                                   "input, or a joint whose subtree moves no inertia; its outputs are unreliable.";
   model_warning = PyErr_NewExceptionWithDoc("spart._spart.ModelWarning",
                                             "A model file loaded with something worth a look (a point mass, a "
                                             "semi-definite inertia, ...): the message names the element.",

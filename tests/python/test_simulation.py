@@ -176,3 +176,42 @@ def test_rollout_inputs_checked(rng):
         spart.rollout(model, x0, np.zeros((2, 5, 4)), 0.0)
     with pytest.raises(ValueError, match="threads"):
         spart.rollout(model, x0, np.zeros((2, 5, 4)), 1e-3, threads=-1)
+
+
+def test_closed_loop_rollout_is_the_python_loop_to_the_bit_and_tracks(rng):
+    model = load("kuka_iiwa")
+    n = model.num_coordinates
+    x0 = states(model, rng, 3)
+    x0[:, 13 + n : 13 + 2 * n] = 0.0  # joints at rest
+    x0[:, 7 + n : 13 + n] = 0.0  # base at rest
+    steps, every, h = 400, 5, 1e-3
+    target = x0[:, 7 : 7 + n] + 0.2
+    q_des = np.repeat(target[:, None, :], steps, axis=1)
+    controller = spart.ComputedTorque(model, stiffness=400.0, damping=40.0)
+    out, taum, ok, failed = spart.rollout_computed_torque(model, x0, controller, q_des, h, control_every=every, threads=1)
+    assert ok.all() and (failed == -1).all()
+    assert out.shape == (3, steps + 1, 13 + 2 * n) and taum.shape == (3, steps, n)
+    # the same loop in Python with the bound controller and plant
+    data, plant = spart.Data(model), spart.Plant(model)
+    x = x0[1].copy()
+    for t in range(steps):
+        if t % every == 0:
+            spart.update_kinematics(model, data, *spart.state_parts(model, x))
+            tau, _ = controller(model, data, x[7 : 7 + n], q_des[1, t], np.zeros(n), np.zeros(n))
+        assert np.array_equal(taum[1, t], tau), t
+        x = plant.step(x, h, tau)
+        assert np.array_equal(out[1, t + 1], x), t
+    # 20 rad/s critically damped: after 0.4 s (8 time constants) the error is below 1e-2 of the 0.2 rad step
+    assert np.abs(out[:, -1, 7 : 7 + n] - target).max() < 2e-3
+    two = spart.rollout_computed_torque(model, x0, controller, q_des, h, control_every=every, threads=2)
+    assert all(np.array_equal(a, b) for a, b in zip((out, taum, ok, failed), two))
+    # a row whose reference is not finite fails alone, at its first control step
+    bad = q_des.copy()
+    bad[2, 100:] = np.nan
+    out, taum, ok, failed = spart.rollout_computed_torque(model, x0, controller, bad, h, control_every=every)
+    assert list(ok) == [True, True, False] and failed[2] == 100
+    assert np.isnan(out[2, 101:]).all() and np.isfinite(out[2, :101]).all() and np.isfinite(out[:2]).all()
+    with pytest.raises(ValueError, match="control_every"):
+        spart.rollout_computed_torque(model, x0, controller, q_des, h, control_every=0)
+    with pytest.raises(ValueError, match="made for a model"):
+        spart.rollout_computed_torque(spart.nps_arm(), x0, controller, q_des, h)
