@@ -7,7 +7,8 @@ SPART_PIN_PACKAGES=(python3 python3-venv python3-pip)
 
 # The Python package (pyproject.toml, docs/python.md): Python's headers, venv and pip.
 SPART_PYTHON_PACKAGES=(python3 python3-dev python3-venv python3-pip)
-# What the package is built and tested with, from PyPI (pyproject.toml names the same ranges).
+# What the package is built and tested with, from PyPI: the versions CI tests (pyproject.toml also
+# accepts later minor versions of nanobind and scikit-build-core, as a user's pip picks them).
 SPART_PYTHON_BUILD_REQUIREMENTS=("nanobind==3.1.*" "scikit-build-core==1.1.*" "numpy>=2")
 SPART_PYTHON_TEST_REQUIREMENTS=(pytest "pin==${SPART_PIN_VERSION:-4.1.0}")
 

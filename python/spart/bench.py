@@ -24,8 +24,8 @@ unless said:
     rollout           spart.rollout of 1 state, 1 thread (from Python, the whole call)
     rollout_cpp_loop  the same steps in a plain C++ loop (no states stored): the reference
     rollout_4x1       4 states on 1 thread   | rollout_4x2   4 states on 2 threads (per step of all)
-    python_loop       a Python loop of RK4 (numpy) on pin.aba (library pinocchio), and on
-                      spart.forward_dynamics (library spart)
+    python_loop       a Python loop of RK4 on pin.aba and pin.integrate (library pinocchio): what
+                      one spart.rollout call replaces
 
 Rounds interleave the libraries; a round times K calls and reports the mean per call; min_ns and
 median_ns are over the rounds. --json prints {"results": [{"model", "algo", "library", "min_ns",
@@ -234,31 +234,7 @@ def rollout_cases(pin, name, model, steps):
         (name, "rollout_4x1", "spart", lambda: spart.rollout(model, four_x0, four_taum, h, threads=1), 4 * steps),
         (name, "rollout_4x2", "spart", lambda: spart.rollout(model, four_x0, four_taum, h, threads=2), 4 * steps),
     ]
-    # RK4 in Python (u0 = [w (base frame); r0dot], quaternion q' = q (0, w) / 2), spart's dynamics
-    data = spart.Data(model)
-    tau0 = np.zeros(6)
-
-    def spart_rate(R0, r0, qm, u0, um, tm):
-        spart.update_kinematics(model, data, R0, r0, qm, u0, um)
-        a0, am = spart.forward_dynamics(model, data, tau0, tm)
-        return a0.copy(), am.copy()
-
-    def python_loop_spart():
-        R0, r0, qm, u0, um = s["R0"].copy(), s["r0"].copy(), s["qm"].copy(), s["u0"].copy(), s["um"].copy()
-        tm = taum[0, 0]
-        for _ in range(python_steps):
-            # one RK4 step in the configuration's tangent, the base turned by exp([h w x])
-            k1 = spart_rate(R0, r0, qm, u0, um, tm)
-            k2 = spart_rate(R0, r0 + h / 2 * u0[3:], qm + h / 2 * um, u0 + h / 2 * k1[0], um + h / 2 * k1[1], tm)
-            k3 = spart_rate(R0, r0 + h / 2 * u0[3:], qm + h / 2 * um, u0 + h / 2 * k2[0], um + h / 2 * k2[1], tm)
-            k4 = spart_rate(R0, r0 + h * u0[3:], qm + h * um, u0 + h * k3[0], um + h * k3[1], tm)
-            r0 = r0 + h * u0[3:]
-            qm = qm + h * um
-            u0 = u0 + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            um = um + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-
     python_steps = max(1, steps // 20)
-    cases.append((name, "python_loop", "spart", python_loop_spart, python_steps))
     if pin:
         pm, joint, v_index = pinocchio_model(pin, model)
         pd = pm.createData()
@@ -274,12 +250,15 @@ def rollout_cases(pin, name, model, steps):
         def python_loop_pin():
             qq, vv = q.copy(), v.copy()
             for _ in range(python_steps):
-                k1 = aba(pm, pd, qq, vv, tau).copy()
-                k2 = aba(pm, pd, integrate(pm, qq, h / 2 * vv), vv + h / 2 * k1, tau).copy()
-                k3 = aba(pm, pd, integrate(pm, qq, h / 2 * (vv + h / 2 * k1)), vv + h / 2 * k2, tau).copy()
-                k4 = aba(pm, pd, integrate(pm, qq, h * (vv + h / 2 * k2)), vv + h * k3, tau).copy()
-                qq = integrate(pm, qq, h * (vv + h / 6 * (k1 + k2 + k3)))
-                vv = vv + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                a1 = aba(pm, pd, qq, vv, tau).copy()
+                v2 = vv + h / 2 * a1
+                a2 = aba(pm, pd, integrate(pm, qq, h / 2 * vv), v2, tau).copy()
+                v3 = vv + h / 2 * a2
+                a3 = aba(pm, pd, integrate(pm, qq, h / 2 * v2), v3, tau).copy()
+                v4 = vv + h * a3
+                a4 = aba(pm, pd, integrate(pm, qq, h * v3), v4, tau).copy()
+                qq = integrate(pm, qq, h / 6 * (vv + 2 * v2 + 2 * v3 + v4))
+                vv = vv + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
 
         cases.append((name, "python_loop", "pinocchio", python_loop_pin, python_steps))
     return cases
@@ -299,6 +278,8 @@ def run(rounds=7, calls=2000, pattern=None, with_pinocchio=True, with_rollouts=T
         try:
             import pinocchio as pin  # noqa: F811
         except ImportError:
+            print("spart.bench: Pinocchio's Python package (pin) is not installed: spart alone "
+                  "(pip install pin==4.1.0, or --no-pinocchio to say so)", file=sys.stderr)
             pin = None
     models = {"chain7": chain_model(7), "kuka_iiwa": kuka_model()}
     cases = []  # (model, algo, library, callable)
@@ -360,13 +341,11 @@ def main(argv=None):
         return 0
     by = {(r["model"], r["algo"], r["library"]): r for r in results}
     print(f"{'model':10} {'algorithm':16} {'spart min':>10} {'median':>10} {'pin min':>10} {'median':>10} {'ratio':>6}")
-    for (m, a, lib), r in by.items():
-        if lib != "spart":
-            continue
-        p = by.get((m, a, "pinocchio"))
-        ratio = f"{r['min_ns'] / p['min_ns']:.2f}" if p else ""
-        pins = f"{p['min_ns']:10.0f} {p['median_ns']:10.0f}" if p else f"{'':10} {'':10}"
-        print(f"{m:10} {a:16} {r['min_ns']:10.0f} {r['median_ns']:10.0f} {pins} {ratio:>6}")
+    for m, a in dict.fromkeys((r["model"], r["algo"]) for r in results):
+        ours, theirs = by.get((m, a, "spart")), by.get((m, a, "pinocchio"))
+        cell = lambda r: f"{r['min_ns']:10.0f} {r['median_ns']:10.0f}" if r else f"{'':10} {'':10}"  # noqa: E731
+        ratio = f"{ours['min_ns'] / theirs['min_ns']:.2f}" if ours and theirs else ""
+        print(f"{m:10} {a:16} {cell(ours)} {cell(theirs)} {ratio:>6}")
     print("(ns per call from Python, per plant step for the rollouts; ratio = spart min / Pinocchio min)")
     return 0
 

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
+#ifdef __linux__
+#include <sched.h>
+#endif
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -25,6 +28,7 @@ struct Block {
 };
 Block block(nb::handle h, const char* name, std::initializer_list<long> shape) {
   Block b;
+  // a copy: read by threads while the GIL is released, so that no Python thread can change it meanwhile
   b.array = nb::cast<InArray>(real_array(h, name, true), false);
   std::string want = "(", got = shape_text(b.array);
   bool ok = b.array.ndim() == shape.size();
@@ -41,21 +45,31 @@ Block block(nb::handle h, const char* name, std::initializer_list<long> shape) {
   return b;
 }
 
+/// The cores this process may run on (its CPU affinity on Linux, as os.sched_getaffinity).
+int usable_cores() {
+#ifdef __linux__
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+#endif
+  return int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 int thread_count(int threads, Index rows) {
   if (threads < 0) throw nb::value_error(("threads: expected 0 (one per core) or more, got " + std::to_string(threads)).c_str());
-  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  const int cores = usable_cores();
   const int t = threads == 0 ? cores : threads;
   return int(std::max<Index>(1, std::min<Index>(t, rows)));
 }
 
-/// work(first, last) over contiguous blocks of rows on `threads` threads, the GIL released.
+/// work(first, last, thread) over contiguous blocks of rows on `threads` threads (thread = 0, 1,
+/// ...), the GIL released: work touches no Python object.
 /// A failure to start a thread (or to allocate in one) is raised after all have joined.
 template <class F>
 void parallel_rows(Index rows, int threads, F&& work) {
   std::atomic<bool> failed{false};
-  auto guarded = [&](Index first, Index last) {
+  auto guarded = [&](Index first, Index last, int thread) {
     try {
-      work(first, last);
+      work(first, last, thread);
     } catch (...) {
       failed = true;
     }
@@ -63,12 +77,12 @@ void parallel_rows(Index rows, int threads, F&& work) {
   {
     nb::gil_scoped_release release;
     if (threads <= 1) {
-      guarded(0, rows);
+      guarded(0, rows, 0);
     } else {
       std::vector<std::thread> pool;
       try {
         for (int t = 0; t < threads; ++t)
-          pool.emplace_back(guarded, rows * t / threads, rows * (t + 1) / threads);
+          pool.emplace_back(guarded, rows * t / threads, rows * (t + 1) / threads, t);
       } catch (...) {
         failed = true;
       }
@@ -79,21 +93,23 @@ void parallel_rows(Index rows, int threads, F&& work) {
 }
 
 /// Each state's kinematics in turn, on `threads` threads: for rows [0, B) of the flat states xs,
-/// update_kinematics, then row(r, kin, dyn, zero_wrenches) with this thread's workspaces.
+/// update_kinematics, then row(r, kin, dyn, zero_wrenches, state_ok) with this thread's workspaces
+/// (state_ok false: the state's quaternion is not a unit one, the row is to be marked failed).
 template <class Row>
 void for_each_state(const ModelXd& model, const Block& xs, Index rows, int threads, Row&& row) {
   const int n = model.num_coordinates();
   const Index nx = state_size(n);
-  parallel_rows(rows, threads, [&](Index first, Index last) {
+  parallel_rows(rows, threads, [&](Index first, Index last, int) {
     KinematicsX kin(model);
     DynamicsX dyn(model);
     StateX s(n);
     const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.num_links());
     for (Index r = first; r < last; ++r) {
-      state_from_vector(Eigen::Map<const Eigen::VectorXd>(xs.data + r * nx, nx), n, s);
+      const Eigen::Map<const Eigen::VectorXd> x(xs.data + r * nx, nx);
+      state_from_vector(x, n, s);
       s.base_attitude.normalize();
       update_kinematics(model, kin, s.base_rotation(), s.base_position, s.joint_positions, s.base_velocity, s.joint_rates);
-      row(r, kin, dyn, zero);
+      row(r, kin, dyn, zero, unit_quaternion(x));
     }
   });
 }
@@ -120,7 +136,7 @@ void bind_batch(nb::module_& m) {
           bool* ok_out = ok.data();
           std::int64_t* failed_out = failed_step.data();
           const ModelXd& mdl = model.model();
-          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last, int) {
             PlantX plant(mdl);
             ForcesX forces(mdl);
             StateX s(n);
@@ -128,8 +144,13 @@ void bind_batch(nb::module_& m) {
               double* row = out + r * (steps + 1) * nx;
               Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
               state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
+              // a quaternion that is not a unit one is a malformed state: the row fails at its first step
               std::int64_t failed_at = -1;
-              for (Index t = 0; t < steps; ++t) {
+              if (!unit_quaternion(Eigen::Map<const Eigen::VectorXd>(row, nx))) {
+                failed_at = 0;
+                Eigen::Map<Eigen::VectorXd>(row + nx, steps * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
+              }
+              for (Index t = 0; t < steps && failed_at < 0; ++t) {
                 forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + (r * steps + t) * n, n);
                 if (has_base) forces.base = Eigen::Map<const Vector6<double>>(b.data + (r * steps + t) * 6);
                 const bool step_ok = integrator == StepIntegrator::rk4 ? plant.step(mdl, s, h, forces)
@@ -149,12 +170,13 @@ void bind_batch(nb::module_& m) {
             }
           });
           return nb::make_tuple(states, ok, failed_step);
-        }, "model"_a, "x0"_a, "taum"_a, "h"_a, "tau0"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
+        }, "model"_a, "x0"_a, "taum"_a, "h"_a, nb::kw_only(), "tau0"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
         "threads"_a = 0,
         "Rollouts of the plant, open loop: from each flat initial state x0[b] (B x (13 + 2 n)) over T steps of h "
         "seconds with the joint forces taum[b, t] (B x T x n) and base forces tau0[b, t] (B x T x 6, None: zero) "
-        "held over step t. Returns (states (B x (T + 1) x (13 + 2 n), states[b, 0] = x0[b]), ok (B,), failed_step "
-        "(B,): the step at which row b's forward dynamics failed or its state stopped being finite, -1 if none; "
+        "held over step t (tau0 by keyword). Returns (states (B x (T + 1) x (13 + 2 n), states[b, 0] = x0[b]), ok (B,), failed_step "
+        "(B,): the step at which row b's forward dynamics failed or its state stopped being finite (0 for a "
+        "start state whose quaternion is not a unit one), -1 if none; "
         "that row is NaN after it, the other rows are not affected). On `threads` C++ threads (0: one per core) "
         "with the GIL released; the result is the same for any thread count, to the bit.");
 
@@ -184,14 +206,16 @@ void bind_batch(nb::module_& m) {
           bool* ok_out = ok.data();
           std::int64_t* failed_out = failed_step.data();
           const ModelXd& mdl = model.model();
-          const TorqueX& prototype = controller.controller;
-          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last) {
+          // each thread its own copy of the controller (its work buffers), made here, with the GIL held
+          const int workers = thread_count(threads, rows);
+          std::vector<TorqueX> copies(std::size_t(workers), controller.controller);
+          parallel_rows(rows, workers, [&](Index first, Index last, int thread) {
             PlantX plant(mdl);
             ForcesX forces(mdl);
             StateX s(n);
             KinematicsX kin(mdl);  // the controller's own, as on a flight computer
             DynamicsX dyn(mdl);
-            TorqueX joints = prototype;  // each thread its own copy (its work buffers)
+            TorqueX& joints = copies[std::size_t(thread)];
             const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
             const Eigen::VectorXd none = Eigen::VectorXd::Zero(n);
             for (Index r = first; r < last; ++r) {
@@ -199,6 +223,11 @@ void bind_batch(nb::module_& m) {
               Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
               state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
               std::int64_t failed_at = -1;
+              if (!unit_quaternion(Eigen::Map<const Eigen::VectorXd>(row, nx))) {
+                failed_at = 0;
+                Eigen::Map<Eigen::VectorXd>(row + nx, steps * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
+                Eigen::Map<Eigen::VectorXd>(tau_out + r * steps * n, steps * n).setConstant(std::numeric_limits<double>::quiet_NaN());
+              }
               for (Index t = 0; t < steps && failed_at < 0; ++t) {
                 const Index at = (r * steps + t) * n;
                 if (t % control_every == 0) {
@@ -238,7 +267,7 @@ void bind_batch(nb::module_& m) {
           });
           return nb::make_tuple(states, torques, ok, failed_step);
         }, "model"_a, "x0"_a, "controller"_a, "q_des"_a, "h"_a, "qdot_des"_a = nb::none(), "qddot_des"_a = nb::none(),
-        "control_every"_a = 1, "integrator"_a = StepIntegrator::rk4, "threads"_a = 0,
+        nb::kw_only(), "control_every"_a = 1, "integrator"_a = StepIntegrator::rk4, "threads"_a = 0,
         "Closed-loop rollouts with a spart.ComputedTorque in the loop: from each flat state x0[b] (B x (13 + 2 n)), "
         "T plant steps of h seconds; every `control_every` steps the controller reads the state (its own "
         "update_kinematics) and the reference q_des[b, t] (B x T x n; qdot_des, qddot_des the same shape, None: "
@@ -282,15 +311,18 @@ void bind_batch(nb::module_& m) {
           double* out = udot.data();
           bool* ok_out = ok.data();
           const ModelXd& mdl = model.model();
-          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero) {
+          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero, bool state_ok) {
             Eigen::Map<const Eigen::VectorXd> t(taus.data + r * nu, nu);
             Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
-            ok_out[r] = forward_dynamics(mdl, kin, dyn, t.head<6>(), t.tail(n), Vector6<double>::Zero(), zero, o.head<6>(), o.tail(n));
+            ok_out[r] = forward_dynamics(mdl, kin, dyn, t.head<6>(), t.tail(n), Vector6<double>::Zero(), zero, o.head<6>(), o.tail(n)) &&
+                        state_ok;
+            if (!state_ok) o.setConstant(std::numeric_limits<double>::quiet_NaN());
           });
           return nb::make_tuple(udot, ok);
         }, "model"_a, "x"_a, "tau"_a, "threads"_a = 0,
         "Forward dynamics of B states: (udot (B x (6 + n)), ok (B,)) for the flat states x (B x (13 + 2 n)) under "
-        "tau = [tau0; taum] (B x (6 + n)); ok[b] False where forward_dynamics failed (its row unreliable). Threads "
+        "tau = [tau0; taum] (B x (6 + n)); ok[b] False where forward_dynamics failed or the state's quaternion "
+        "is not a unit one (its row unreliable, NaN for the latter). Threads "
         "as rollout.");
 
   m.def("inverse_dynamics_batch", [](const PyModel& model, ArrayLike x, ArrayLike udot, int threads) {
@@ -302,10 +334,11 @@ void bind_batch(nb::module_& m) {
           auto tau = new_array<double>({std::size_t(rows), std::size_t(nu)});
           double* out = tau.data();
           const ModelXd& mdl = model.model();
-          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero) {
+          for_each_state(mdl, xs, rows, thread_count(threads, rows), [&](Index r, KinematicsX& kin, DynamicsX& dyn, const auto& zero, bool state_ok) {
             Eigen::Map<const Eigen::VectorXd> a(acc.data + r * nu, nu);
             Eigen::Map<Eigen::VectorXd> o(out + r * nu, nu);
             inverse_dynamics(mdl, kin, dyn, a.head<6>(), a.tail(n), Vector6<double>::Zero(), zero, o.head<6>(), o.tail(n));
+            if (!state_ok) o.setConstant(std::numeric_limits<double>::quiet_NaN());  // a malformed state: no forces
           });
           return tau;
         }, "model"_a, "x"_a, "udot"_a, "threads"_a = 0,

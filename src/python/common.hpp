@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -76,9 +77,10 @@ struct Input {
 /// The argument `name` as a rows x cols matrix, or a ValueError "name: expected shape (r, c),
 /// got (a, b)". A vector (cols = -1) is (rows,) or (rows, 1).
 Input input(nb::handle h, const char* name, Eigen::Index rows, Eigen::Index cols = -1);
-/// h as a float64 numpy array (itself when it is one; c_order: also C-contiguous), or a TypeError
-/// naming the argument when it does not hold real numbers (complex, object, text).
-nb::object real_array(nb::handle h, const char* name, bool c_order);
+/// h as an aligned, C-ordered float64 numpy array of native byte order (itself when it is one;
+/// `copy`: always a copy, for inputs read while the GIL is released), or a TypeError naming the
+/// argument when it does not hold real numbers (complex, object, text).
+nb::object real_array(nb::handle h, const char* name, bool copy);
 /// "(a, b)" of an array's shape.
 std::string shape_text(const InArray& a);
 
@@ -148,6 +150,14 @@ struct PyData {
 
   /// Refuses a model of other sizes than the workspace's.
   void check(const PyModel& m) const;
+
+  /// What the workspace's kinematics hold for the state last given: the calls that need a stage
+  /// refuse a workspace without it ("call spart.update_kinematics first"), rather than compute
+  /// from zeros or a stale state. forward_kinematics sets poses alone (a new pose makes the
+  /// inertias and twists stale), update_kinematics all three.
+  enum Stage : unsigned { poses = 1, inertias = 2, twists = 4, twist_rates = 8, kinematic_state = poses | inertias | twists };
+  unsigned stages = 0;
+  void require(unsigned needed, const char* who) const;
 };
 
 /// The model sizes an object was made for (a controller, a grid); its calls refuse others.
@@ -158,6 +168,7 @@ struct Sizes {
   void check(const char* who, const PyModel& m, const PyData& w) const {
     check(who, m);
     w.check(m);
+    w.require(PyData::kinematic_state, who);
   }
 };
 
@@ -173,6 +184,15 @@ struct Results {
 /// The flat state of the Python API: [quaternion w, x, y, z (base -> inertial); r0; qm; u0; um],
 /// 13 + 2 n numbers.
 inline Eigen::Index state_size(int n) { return 13 + 2 * Eigen::Index(n); }
+/// False when the quaternion x[0:4] of a flat state is finite but not of unit norm (to 1e-6: a
+/// zero or a scaled quaternion is a malformed state, not an attitude).
+template <class X>
+bool unit_quaternion(const X& x) {
+  const double norm = std::sqrt(x(0) * x(0) + x(1) * x(1) + x(2) * x(2) + x(3) * x(3));
+  return !std::isfinite(norm) || std::abs(norm - 1.0) <= 1e-6;
+}
+/// A ValueError for a flat state whose quaternion is not a unit one.
+void check_state(const VectorMap& x, const char* name);
 template <class X>
 void state_from_vector(const X& x, int n, StateX& s) {
   s.base_attitude = Eigen::Quaterniond(x(0), x(1), x(2), x(3));

@@ -41,7 +41,8 @@ void bind_compat(nb::module_& m) {
   // scalar-last [e sin(a/2); cos(a/2)].
   m.def("dcm_from_angles321", [](ArrayLike angles) {
           return copy_of(dcm_from_angles321<double>(input(angles, "angles", 3).vec()));
-        }, "angles"_a, "SPART's Angles321_DCM: the DCM of the 3-2-1 (yaw, pitch, roll) angles [phi; theta; psi] (rad).");
+        }, "angles"_a, "SPART's Angles321_DCM: the DCM of the 3-2-1 sequence of angles [phi; theta; psi] (rad): phi about x, "
+        "theta about y, psi about z, applied z first.");
   m.def("dcm_from_angles123", [](ArrayLike angles) {
           return copy_of(dcm_from_angles123<double>(input(angles, "angles", 3).vec()));
         }, "angles"_a, "SPART's Angles123_DCM: the DCM of the 1-2-3 angles (rad).");

@@ -62,6 +62,7 @@ void bind_dynamics(nb::module_& m) {
 
   m.def("generalized_inertia", [](const PyModel& model, PyData& w) {
           w.check(model);
+          w.require(PyData::poses | PyData::inertias, "generalized_inertia");
           generalized_inertia(model.model(), w.kin, w.dyn, w.results->H);
           return returned<Array>(w.H);
         }, "model"_a, "data"_a,
@@ -69,6 +70,7 @@ void bind_dynamics(nb::module_& m) {
         "update_kinematics (forward_kinematics and link_inertias suffice). SPART: GIM.");
   m.def("convective_inertia", [](const PyModel& model, PyData& w) {
           w.check(model);
+          w.require(PyData::kinematic_state, "convective_inertia");
           convective_inertia(model.model(), w.kin, w.dyn, w.results->C);
           return returned<Array>(w.C);
         }, "model"_a, "data"_a,
@@ -77,6 +79,7 @@ void bind_dynamics(nb::module_& m) {
                                ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
+          w.require(PyData::kinematic_state, "inverse_dynamics");
           const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
           loads.with(w, [&](const auto& f0, const auto& fm) {
@@ -93,6 +96,7 @@ void bind_dynamics(nb::module_& m) {
                                         ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
+          w.require(PyData::kinematic_state, "floating_inverse_dynamics");
           const Input b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
           const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
@@ -109,6 +113,7 @@ void bind_dynamics(nb::module_& m) {
                                ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
+          w.require(PyData::kinematic_state, "forward_dynamics");
           const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
           const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
@@ -125,6 +130,7 @@ void bind_dynamics(nb::module_& m) {
         "input, a joint that moves no inertia). SPART: FD.");
   m.def("inverse_generalized_inertia", [](const PyModel& model, PyData& w) {
           w.check(model);
+          w.require(PyData::poses | PyData::inertias, "inverse_generalized_inertia");
           require(inverse_generalized_inertia(model.model(), w.kin, w.dyn, w.inverse, w.results->Hinv),
                   "inverse_generalized_inertia");
           return returned<Array>(w.Hinv);
@@ -133,6 +139,7 @@ void bind_dynamics(nb::module_& m) {
                                            ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
+          w.require(PyData::kinematic_state, "inverse_dynamics_derivatives");
           const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
           Results& r = *w.results;
@@ -150,6 +157,7 @@ void bind_dynamics(nb::module_& m) {
                                            ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
+          w.require(PyData::kinematic_state, "forward_dynamics_derivatives");
           const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
           const Wrenches loads(w, wF0, wFm);
           Results& r = *w.results;

@@ -5,6 +5,7 @@
 #include "spart/io/load.hpp"
 #include "spart/io/mass_properties.hpp"
 
+#include <nanobind/stl/filesystem.h>
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
@@ -122,6 +123,14 @@ V array_field(nb::dict d, const char* key, const std::string& where) {
 /// The inverse of body_dict (pickles, and models built from Python).
 Body<double> body_from_dict(nb::dict d, int i) {
   const std::string where = "body " + std::to_string(i);
+  static const char* known[] = {"name", "joint_name", "parent", "joint", "coordinate", "axis", "R_joint", "p_joint",
+                                "R_com", "p_com", "mass", "inertia", "lower", "upper", "velocity", "effort"};
+  for (auto item : d) {
+    std::string key;
+    if (!nb::try_cast(item.first, key) ||
+        std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known))
+      throw ModelError(where + ": unknown key '" + nb::cast<std::string>(nb::str(item.first)) + "'");
+  }
   Body<double> b;
   b.parent = field<int>(d, "parent", where);
   b.joint = joint_type_of(field<std::string>(d, "joint", where), where);
@@ -240,10 +249,10 @@ void bind_model(nb::module_& m) {
                       "A spacecraft-manipulator system: body 0 is the base, bodies 1..num_links the links, every parent "
                       "numbered before its child; num_coordinates of the joints move (one coordinate each, qm in body "
                       "order). Units SI (m, kg, rad). Build it with a from_* method or spart.nps_arm(); it pickles.")
-      .def_static("from_urdf", [](const std::string& path, bool strict_inertia) {
+      .def_static("from_urdf", [](const std::filesystem::path& path, bool strict_inertia) {
             io::UrdfOptions o;
             o.strict_mass_properties = strict_inertia;
-            return loaded(io::model_from_urdf_file(path, o));
+            return loaded(io::model_from_urdf_file(path.string(), o));
           }, "path"_a, "strict_inertia"_a = false,
           "Load a URDF file (the root link is the base; bodies numbered depth-first as SPART's urdf2robot). Each "
           "accepted oddity (a point mass, a semi-definite inertia) gives a spart.ModelWarning naming the link; "
@@ -253,8 +262,8 @@ void bind_model(nb::module_& m) {
             o.strict_mass_properties = strict_inertia;
             return loaded(io::model_from_urdf_string(xml, o));
           }, "xml"_a, "strict_inertia"_a = false, "As from_urdf, from the document's text.")
-      .def_static("from_json", [](const std::string& path, bool strict_inertia) {
-            return loaded(io::robot_from_json_file(path, io::RobotJsonOptions{strict_inertia}));
+      .def_static("from_json", [](const std::filesystem::path& path, bool strict_inertia) {
+            return loaded(io::robot_from_json_file(path.string(), io::RobotJsonOptions{strict_inertia}));
           }, "path"_a, "strict_inertia"_a = false,
           "Load a SPART robot struct stored as JSON (the `robot` of SPART's reference files, or a file with a "
           "`robot` member). Warnings and errors as from_urdf.")
@@ -356,7 +365,7 @@ void bind_model(nb::module_& m) {
       .def("__repr__", [](const PyModel& p) {
         return "spart.Model('" + p.named.name + "': " + std::to_string(p.model().num_links()) + " links, " +
                std::to_string(p.model().num_coordinates()) + " coordinates, " +
-               std::to_string(p.model().total_mass()) + " kg)";
+               nb::cast<std::string>(nb::str("{:.6g}").attr("format")(p.model().total_mass())) + " kg)";
       });
 
   m.def("nps_arm", &nps_arm_model,

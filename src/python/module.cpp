@@ -14,7 +14,7 @@ PyObject* model_warning = nullptr;
 
 void warn_all(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings)
-    if (PyErr_WarnEx(model_warning, w.c_str(), 2) != 0) throw nb::python_error();
+    if (PyErr_WarnEx(model_warning, w.c_str(), 1) != 0) throw nb::python_error();  // 1: the caller's line
 }
 
 std::string shape_text(const InArray& a) {
@@ -33,8 +33,12 @@ std::string expected_text(Eigen::Index rows, Eigen::Index cols) {
 }
 }  // namespace
 
-nb::object real_array(nb::handle h, const char* name, bool c_order) {
-  static nb::object asarray = nb::module_::import_("numpy").attr("asarray");
+nb::object real_array(nb::handle h, const char* name, bool copy) {
+  // numpy's functions, looked up once and kept for the process (never released at exit, when the
+  // interpreter may already be gone)
+  static nb::handle asarray = nb::object(nb::module_::import_("numpy").attr("asarray")).release();
+  static nb::handle require = nb::object(nb::module_::import_("numpy").attr("require")).release();
+  static nb::handle array = nb::object(nb::module_::import_("numpy").attr("array")).release();
   nb::object a = asarray(h);
   const nb::object dtype = a.attr("dtype");
   const std::string kind = nb::cast<std::string>(dtype.attr("kind"));
@@ -42,7 +46,10 @@ nb::object real_array(nb::handle h, const char* name, bool c_order) {
     throw nb::type_error((std::string(name) + ": expected real numbers, got an array of dtype " +
                           nb::cast<std::string>(dtype.attr("name")))
                              .c_str());
-  return asarray(a, "dtype"_a = "float64", "order"_a = c_order ? "C" : "K");
+  // float64, native byte order, aligned, C order: a copy wherever the input is not (a strided
+  // record field, an unaligned buffer, another dtype), and always when asked
+  if (copy) return array(a, "dtype"_a = "float64", "order"_a = "C", "copy"_a = true);
+  return require(a, "dtype"_a = "float64", "requirements"_a = nb::make_tuple("C", "A"));
 }
 
 namespace {
@@ -76,7 +83,7 @@ Input input(nb::handle h, const char* name, Eigen::Index rows, Eigen::Index cols
   if (h.is_none())
     throw nb::type_error((std::string(name) + ": expected an array of shape " + expected_text(rows, cols) + ", got None").c_str());
   PyArrayObject* a = readable_float64(h);
-  if (!a) {  // converted once (lists, integers, float32, byte-swapped or unaligned arrays)
+  if (!a) {  // converted once (lists, integers, float32, byte-swapped, unaligned or odd-strided arrays)
     in.converted = real_array(h, name, false);
     a = readable_float64(in.converted);
     if (!a) throw nb::type_error((std::string(name) + ": could not be read as float64").c_str());
@@ -164,6 +171,29 @@ void check_sizes(const char* who, int bodies, int coordinates, const PyModel& m)
 }
 
 void PyData::check(const PyModel& m) const { check_sizes("data", num_bodies, num_coordinates, m); }
+
+void PyData::require(unsigned needed, const char* who) const {
+  const unsigned missing = needed & ~stages;
+  if (missing == 0) return;
+  std::string what;
+  const auto add = [&](unsigned bit, const char* name) {
+    if (missing & bit) what += (what.empty() ? "" : ", ") + std::string(name);
+  };
+  add(poses, "poses (forward_kinematics)");
+  add(inertias, "inertias (link_inertias)");
+  add(twists, "twists (velocities)");
+  add(twist_rates, "twist rates (accelerations)");
+  throw nb::value_error((std::string(who) + ": the workspace holds no " + what +
+                         " for the current state: call spart.update_kinematics(model, data, R0, r0, qm, u0, um) first")
+                            .c_str());
+}
+
+void check_state(const VectorMap& x, const char* name) {
+  if (!unit_quaternion(x))
+    throw nb::value_error((std::string(name) + ": the quaternion " + name + "[0:4] has norm " +
+                           std::to_string(x.head<4>().norm()) + ", not 1 (a flat state holds a unit quaternion)")
+                              .c_str());
+}
 
 void check_body(const PyModel& m, int body) {
   if (body < 0 || body >= m.model().num_bodies())

@@ -49,6 +49,9 @@ void bind_simulation(nb::module_& m) {
           const int n = model.model().num_coordinates();
           StateX s(n);
           const Eigen::Matrix3d R = input(R0, "R0", 3, 3).map();
+          if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
+              R.determinant() <= 0)
+            throw nb::value_error("R0: not a rotation matrix (orthonormal to 1e-6, determinant +1)");
           s.base_attitude = Eigen::Quaterniond(R);
           s.base_position = input(r0, "r0", 3).vec();
           s.joint_positions = input(qm, "qm", n).vec();
@@ -59,10 +62,13 @@ void bind_simulation(nb::module_& m) {
           return x;
         }, "model"_a, "R0"_a, "r0"_a, "qm"_a, "u0"_a = nb::none(), "um"_a = nb::none(),
         "The flat state x (13 + 2 n) of R0 (3x3 rotation, base -> inertial), r0 (3), qm (n), u0 (6, "
-        "[angular velocity (base frame); r0 rate]) and um (n); u0, um default to zero.");
+        "[angular velocity (base frame); r0 rate]) and um (n); u0, um default to zero. Its quaternion x[0:4] is "
+        "Eigen's, scalar first, of R0 itself: not SPART's scalar-last quaternion of the DCM (R0^T) that "
+        "quaternion_from_dcm gives. Raises ValueError when R0 is not a rotation.");
   m.def("state_parts", [](const PyModel& model, ArrayLike x) {
           const int n = model.model().num_coordinates();
           const Input in = input(x, "x", state_size(n));
+          check_state(in.vec(), "x");
           StateX s(n);
           state_from_vector(in.vec(), n, s);
           auto* R = new Eigen::Matrix<double, 3, 3, Eigen::RowMajor>(s.base_attitude.normalized().toRotationMatrix());
@@ -85,6 +91,8 @@ void bind_simulation(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
             const int n = p.model.model().num_coordinates();
             const Input in = input(x, "x", state_size(n));
+            check_state(in.vec(), "x");
+            if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
             set_forces(p.layout, taum, tau0, wF0, wFm, frames, p.forces);
             state_from_vector(in.vec(), n, p.state);
             const bool ok = integrator == StepIntegrator::rk4
@@ -94,10 +102,10 @@ void bind_simulation(nb::module_& m) {
             auto out = new_array<double>({std::size_t(state_size(n))});
             state_to_vector(p.state, n, Eigen::Map<Eigen::VectorXd>(out.data(), state_size(n)));
             return out;
-          }, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(), "wFm"_a = nb::none(),
+          }, "x"_a, "h"_a, "taum"_a = nb::none(), nb::kw_only(), "tau0"_a = nb::none(), "wF0"_a = nb::none(), "wFm"_a = nb::none(),
           "frames"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
           "The state (a new array) after one step of h seconds from the flat state x with the loads held "
-          "(zero-order hold; None is zero). Raises spart.DynamicsError when forward dynamics fails at a stage.");
+          "(zero-order hold; None is zero; all but taum by keyword, so that tau0 and taum cannot swap). Raises spart.DynamicsError when forward dynamics fails at a stage.");
 
   m.def("linearize_step", [](const PyModel& model, PyData& w, ArrayLike x, double h, ArrayLike taum, ArrayLike tau0,
                              ArrayLike wF0, ArrayLike wFm, std::optional<ForceFrames> frames_arg, StepIntegrator integrator) {
@@ -105,6 +113,8 @@ void bind_simulation(nb::module_& m) {
           w.check(model);
           const int n = w.num_coordinates;
           const Input in = input(x, "x", state_size(n));
+          check_state(in.vec(), "x");
+          if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
           set_forces(w, taum, tau0, wF0, wFm, frames, w.forces);
           state_from_vector(in.vec(), n, w.state);
           StateX& next = w.next_state;
@@ -113,7 +123,7 @@ void bind_simulation(nb::module_& m) {
           if (!ok) throw DynamicsError("linearize_step failed: forward dynamics failed at a stage");
           state_to_vector(next, n, r.x_next);
           return returned<Triple>(w.linearization_out);
-        }, "model"_a, "data"_a, "x"_a, "h"_a, "taum"_a = nb::none(), "tau0"_a = nb::none(), "wF0"_a = nb::none(),
+        }, "model"_a, "data"_a, "x"_a, "h"_a, "taum"_a = nb::none(), nb::kw_only(), "tau0"_a = nb::none(), "wF0"_a = nb::none(),
         "wFm"_a = nb::none(), "frames"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
         "(x_next (13 + 2 n), A ((12 + 2 n)^2), B ((12 + 2 n) x (6 + n))): one plant step from x and its "
         "linearization in the state's tangent [dtheta (base frame); dr0; dqm; du0; dum] and the inputs [tau0; "

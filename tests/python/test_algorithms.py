@@ -232,9 +232,10 @@ def test_inputs_any_layout_and_type_same_result(rng):
         (lambda m, d: spart.generalized_inertia(spart.nps_arm(), d), r"data: made for a model of 8 bodies and 7 coordinates"),
     ],
 )
-def test_wrong_shapes_are_refused_with_expected_and_got(call, message):
+def test_wrong_shapes_are_refused_with_expected_and_got(call, message, rng):
     model = load("kuka_iiwa")
     data = spart.Data(model)
+    spart.update_kinematics(model, data, *random_state(model, rng))
     with pytest.raises((ValueError, IndexError), match=message):
         call(model, data)
 
@@ -259,3 +260,50 @@ def test_non_finite_input_follows_the_cpp_call(rng):
     # inverse dynamics has no failure: non-finite in, non-finite out
     t0, tm = spart.inverse_dynamics(model, data, np.full(6, np.inf), np.zeros(4))
     assert not np.isfinite(t0).all()
+
+
+def test_unaligned_and_record_field_inputs_are_converted(rng):
+    model = load("kuka_iiwa")
+    data = spart.Data(model)
+    state = random_state(model, rng)
+    spart.update_kinematics(model, data, *state)
+    H = spart.generalized_inertia(model, data).copy()
+    qm = state[2]
+    buffer = np.zeros(8 * qm.size + 1, dtype=np.uint8)
+    unaligned = np.frombuffer(buffer.data, dtype=np.float64, count=qm.size, offset=1)  # a packet's payload
+    assert not unaligned.flags.aligned
+    buffer[1:] = np.frombuffer(qm.tobytes(), dtype=np.uint8)
+    record = np.zeros(qm.size, dtype=[("t", np.float32), ("q", np.float64)])  # stride 12 bytes
+    record["q"] = qm
+    for q in (unaligned, record["q"]):
+        spart.update_kinematics(model, data, state[0], state[1], q, state[3], state[4])
+        assert np.array_equal(spart.generalized_inertia(model, data), H)
+
+
+def test_calls_refuse_a_workspace_without_the_kinematics_they_need(rng):
+    model = load("kuka_iiwa")
+    data = spart.Data(model)
+    with pytest.raises(ValueError, match="generalized_inertia: the workspace holds no poses .* call spart.update_kinematics"):
+        spart.generalized_inertia(model, data)
+    R0, r0, qm, u0, um = random_state(model, rng)
+    spart.forward_kinematics(model, data, R0, r0, qm)
+    spart.jacobian(model, data, 1, np.zeros(3))  # poses suffice
+    with pytest.raises(ValueError, match="forward_dynamics: the workspace holds no inertias .*, twists"):
+        spart.forward_dynamics(model, data, np.zeros(6), np.zeros(7))
+    spart.update_kinematics(model, data, R0, r0, qm, u0, um)
+    spart.forward_dynamics(model, data, np.zeros(6), np.zeros(7))
+    spart.forward_kinematics(model, data, R0, r0, qm)  # a new pose: the twists are stale again
+    with pytest.raises(ValueError, match="convective_inertia: the workspace holds no inertias"):
+        spart.convective_inertia(model, data)
+
+
+def test_models_load_from_path_objects_and_warn_at_the_callers_line():
+    import pathlib
+    import warnings
+
+    from conftest import MODELS
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        spart.Model.from_urdf(pathlib.Path(MODELS) / "SC_3DoF.urdf")
+    assert caught and all(w.filename == __file__ for w in caught)

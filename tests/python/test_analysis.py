@@ -245,6 +245,7 @@ def test_workspace_occupancy_against_numpy_binning_and_manipulability():
     km = np.zeros((ny, nx))
     for k in np.flatnonzero(inside):
         spart.forward_kinematics(model, data, np.eye(3), np.zeros(3), qm[k])
+        spart.link_inertias(model, data)  # jacobians() forms H too
         J, _ = jacobians(model, data, 3, p_ee, PLANAR, False)
         km[int(j[k]), int(i[k])] = max(km[int(j[k]), int(i[k])], np.sqrt(max(np.linalg.det(J @ J.T), 0)))
     # det(J J^T) against the product of singular values: observed 1e-15 absolute (km up to 0.65 m^2); the

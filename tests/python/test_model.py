@@ -152,3 +152,11 @@ def test_from_bodies_refuses_what_the_loaders_refuse():
     bodies[2]["mass"] = "heavy"
     with pytest.raises(spart.ModelError, match="body 2: 'mass' is not a number"):
         spart.Model.from_bodies("bad", bodies)
+
+
+def test_from_bodies_refuses_unknown_keys():
+    arm = spart.nps_arm()
+    bodies = [arm.body(i) for i in range(arm.num_bodies)]
+    bodies[1]["mas"] = 1.0
+    with pytest.raises(spart.ModelError, match="body 1: unknown key 'mas'"):
+        spart.Model.from_bodies("typo", bodies)

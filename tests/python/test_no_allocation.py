@@ -33,8 +33,8 @@ def test_calls_with_a_workspace_allocate_nothing(name, rng):
     tip = np.zeros(3)
 
     def calls():
-        spart.update_kinematics(model, data, fortran_R0, r0, qm, u0, um)
         spart.forward_kinematics(model, data, R0, r0, qm)
+        spart.update_kinematics(model, data, fortran_R0, r0, qm, u0, um)
         spart.accelerations(model, data, a0, am)
         spart.jacobian(model, data, last, tip)
         spart.jacobian_derivative(model, data, last, tip)

@@ -38,10 +38,10 @@ def test_rollout_rows_are_the_plant_steps_to_the_bit(rng):
         x = x0[b]
         assert np.array_equal(out[b, 0], x)
         for t in range(20):
-            x = plant.step(x, 1e-3, taum[b, t], tau0[b, t])
+            x = plant.step(x, 1e-3, taum[b, t], tau0=tau0[b, t])
             assert np.array_equal(out[b, t + 1], x), (b, t)
     euler, _, _ = spart.rollout(model, x0, taum, 1e-3, tau0=tau0, integrator=spart.StepIntegrator.semi_implicit_euler)
-    x = plant.step(x0[0], 1e-3, taum[0, 0], tau0[0, 0], integrator=spart.StepIntegrator.semi_implicit_euler)
+    x = plant.step(x0[0], 1e-3, taum[0, 0], tau0=tau0[0, 0], integrator=spart.StepIntegrator.semi_implicit_euler)
     assert np.array_equal(euler[0, 1], x)
 
 
@@ -140,12 +140,12 @@ def test_linearize_step_against_finite_differences_of_the_step(rng, integrator):
     x = states(model, rng, 1)[0]
     tau = rng.normal(size=6 + n)
     h = 0.01
-    x_next, A, B = [a.copy() for a in spart.linearize_step(model, data, x, h, tau[6:], tau[:6], integrator=integrator)]
-    assert np.array_equal(x_next, plant.step(x, h, tau[6:], tau[:6], integrator=integrator))
+    x_next, A, B = [a.copy() for a in spart.linearize_step(model, data, x, h, tau[6:], tau0=tau[:6], integrator=integrator)]
+    assert np.array_equal(x_next, plant.step(x, h, tau[6:], tau0=tau[:6], integrator=integrator))
     e = 1e-6
 
     def step(x_, t_):
-        return plant.step(x_, h, t_[6:], t_[:6], integrator=integrator)
+        return plant.step(x_, h, t_[6:], tau0=t_[:6], integrator=integrator)
 
     nx = 12 + 2 * n
     fdA = np.zeros((nx, nx))
@@ -215,3 +215,29 @@ def test_closed_loop_rollout_is_the_python_loop_to_the_bit_and_tracks(rng):
         spart.rollout_computed_torque(model, x0, controller, q_des, h, control_every=0)
     with pytest.raises(ValueError, match="made for a model"):
         spart.rollout_computed_torque(spart.nps_arm(), x0, controller, q_des, h)
+
+
+def test_malformed_states_and_steps_are_refused(rng):
+    model = load("kuka_iiwa")
+    n = model.num_coordinates
+    plant = spart.Plant(model)
+    x = states(model, rng, 1)[0]
+    zero_q = x.copy()
+    zero_q[:4] = 0.0
+    with pytest.raises(ValueError, match=r"x: the quaternion x\[0:4\] has norm 0.000000, not 1"):
+        plant.step(zero_q, 1e-3)
+    with pytest.raises(ValueError, match="h: expected a positive step"):
+        plant.step(x, 0.0)
+    with pytest.raises(TypeError):  # tau0 by keyword only: (taum, tau0) cannot be swapped by position
+        plant.step(x, 1e-3, np.zeros(n), np.zeros(6))
+    with pytest.raises(ValueError, match="R0: not a rotation"):
+        spart.state_vector(model, 5 * np.eye(3), np.zeros(3), np.zeros(n))
+    with pytest.raises(ValueError, match="R0: not a rotation"):
+        spart.state_vector(model, -np.eye(3), np.zeros(3), np.zeros(n))
+    # in batches the malformed row is flagged, the others computed
+    x0 = np.stack([x, zero_q, x])
+    out, ok, failed = spart.rollout(model, x0, np.zeros((3, 5, n)), 1e-3)
+    assert list(ok) == [True, False, True] and failed[1] == 0 and np.isnan(out[1, 1:]).all()
+    udot, ok = spart.forward_dynamics_batch(model, x0, np.zeros((3, 6 + n)))
+    assert list(ok) == [True, False, True] and np.isnan(udot[1]).all()
+    assert np.isnan(spart.inverse_dynamics_batch(model, x0, np.zeros((3, 6 + n)))[1]).all()
