@@ -179,6 +179,10 @@ struct Results {
   Eigen::VectorXd x_next;
   Eigen::MatrixXd A, B;
   Eigen::VectorXd com, point, linear_momentum, angular_momentum;
+  // The inputs of a dynamics call, copied (src/python/dynamics.cpp, loads())
+  Vector6<double> in_base, in_wF0;
+  Eigen::VectorXd in_joints;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> in_wFm;
 };
 
 /// The flat state of the Python API: [quaternion w, x, y, z (base -> inertial); r0; qm; u0; um],

@@ -9,30 +9,25 @@
 namespace spart::python {
 namespace {
 
-/// The external wrenches of a call: wF0 (6) and wFm (6 x num_links), None for zero.
-struct Wrenches {
-  Input base, links;
-  bool has_base = false, has_links = false;
-  Wrenches(const PyData& w, ArrayLike wF0, ArrayLike wFm) {
-    if (!wF0.is_none()) {
-      base = input(wF0, "wF0", 6);
-      has_base = true;
-    }
-    if (!wFm.is_none()) {
-      links = input(wFm, "wFm", 6, w.num_bodies - 1);
-      has_links = true;
-    }
-  }
-  /// f(wF0, wFm) with zero for what was not given.
-  template <class F>
-  decltype(auto) with(const PyData& w, F&& f) const {
-    static const Vector6<double> zero = Vector6<double>::Zero();
-    if (has_base && has_links) return f(base.vec(), links.map());
-    if (has_base) return f(base.vec(), w.zero_link_wrenches);
-    if (has_links) return f(zero, links.map());
-    return f(zero, w.zero_link_wrenches);
-  }
+/// The inputs of a dynamics call copied into the workspace's plain vectors (no allocation):
+/// a 6-vector and an n-vector (the accelerations or forces), and the wrenches wF0 (6) and wFm
+/// (6 x num_links), None for zero. One instantiation of each algorithm, on the C++ API's own
+/// types, whatever the layout of the arrays given.
+struct Loads {
+  const Vector6<double>& base;
+  const Eigen::VectorXd& joints;
+  const Vector6<double>& wF0;
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& wFm;
 };
+Loads loads(PyData& w, ArrayLike base, const char* base_name, ArrayLike joints, const char* joints_name, ArrayLike wF0,
+            ArrayLike wFm) {
+  Results& r = *w.results;
+  if (base_name) r.in_base = input(base, base_name, 6).vec();
+  r.in_joints = input(joints, joints_name, w.num_coordinates).vec();
+  if (wF0.is_none()) r.in_wF0.setZero(); else r.in_wF0 = input(wF0, "wF0", 6).vec();
+  if (wFm.is_none()) r.in_wFm.setZero(); else r.in_wFm = input(wFm, "wFm", 6, w.num_bodies - 1).map();
+  return {r.in_base, r.in_joints, r.in_wF0, r.in_wFm};
+}
 
 void require(bool ok, const char* what) {
   if (!ok)
@@ -80,11 +75,9 @@ void bind_dynamics(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           w.require(PyData::kinematic_state, "inverse_dynamics");
-          const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
-          const Wrenches loads(w, wF0, wFm);
-          loads.with(w, [&](const auto& f0, const auto& fm) {
-            inverse_dynamics(model.model(), w.kin, w.dyn, frames, a.vec(), b.vec(), f0, fm, w.results->tau0, w.results->taum);
-          });
+          const Loads in = loads(w, u0dot, "u0dot", umdot, "umdot", wF0, wFm);
+          inverse_dynamics(model.model(), w.kin, w.dyn, frames, in.base, in.joints, in.wF0, in.wFm, w.results->tau0,
+                           w.results->taum);
           return returned<Pair>(w.id_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = nb::none(),
@@ -97,12 +90,9 @@ void bind_dynamics(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           w.require(PyData::kinematic_state, "floating_inverse_dynamics");
-          const Input b = input(umdot, "umdot", w.num_coordinates);
-          const Wrenches loads(w, wF0, wFm);
-          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
-            return floating_inverse_dynamics(model.model(), w.kin, w.dyn, frames, b.vec(), f0, fm, w.results->fid_u0dot,
-                                             w.results->fid_taum);
-          });
+          const Loads in = loads(w, ArrayLike{}, nullptr, umdot, "umdot", wF0, wFm);
+          const bool ok = floating_inverse_dynamics(model.model(), w.kin, w.dyn, frames, in.joints, in.wF0, in.wFm,
+                                                    w.results->fid_u0dot, w.results->fid_taum);
           require(ok, "floating_inverse_dynamics");
           return returned<Pair>(w.fid_out);
         }, "model"_a, "data"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(), "frames"_a = nb::none(),
@@ -114,12 +104,9 @@ void bind_dynamics(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           w.require(PyData::kinematic_state, "forward_dynamics");
-          const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
-          const Wrenches loads(w, wF0, wFm);
-          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
-            return forward_dynamics(model.model(), w.kin, w.dyn, frames, a.vec(), b.vec(), f0, fm, w.results->u0dot,
-                                    w.results->umdot);
-          });
+          const Loads in = loads(w, tau0, "tau0", taum, "taum", wF0, wFm);
+          const bool ok = forward_dynamics(model.model(), w.kin, w.dyn, frames, in.base, in.joints, in.wF0, in.wFm,
+                                           w.results->u0dot, w.results->umdot);
           require(ok, "forward_dynamics");
           return returned<Pair>(w.fd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
@@ -140,13 +127,14 @@ void bind_dynamics(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           w.require(PyData::kinematic_state, "inverse_dynamics_derivatives");
-          const Input a = input(u0dot, "u0dot", 6), b = input(umdot, "umdot", w.num_coordinates);
-          const Wrenches loads(w, wF0, wFm);
+          const Loads in = loads(w, u0dot, "u0dot", umdot, "umdot", wF0, wFm);
           Results& r = *w.results;
-          loads.with(w, [&](const auto& f0, const auto& fm) {
-            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, a.vec(), b.vec(), f0, fm,
+          if (frames.all_inertial())  // the C++ call of the default frames (what spart bench times)
+            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, in.base, in.joints, in.wF0, in.wFm,
                                          r.id_dq, r.id_du, r.id_dudot);
-          });
+          else
+            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base, in.joints, in.wF0,
+                                         in.wFm, r.id_dq, r.id_du, r.id_dudot);
           return returned<Triple>(w.idd_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = nb::none(),
@@ -158,13 +146,14 @@ void bind_dynamics(nb::module_& m) {
           const ForceFrames frames = frames_arg.value_or(ForceFrames{});
           w.check(model);
           w.require(PyData::kinematic_state, "forward_dynamics_derivatives");
-          const Input a = input(tau0, "tau0", 6), b = input(taum, "taum", w.num_coordinates);
-          const Wrenches loads(w, wF0, wFm);
+          const Loads in = loads(w, tau0, "tau0", taum, "taum", wF0, wFm);
           Results& r = *w.results;
-          const bool ok = loads.with(w, [&](const auto& f0, const auto& fm) {
-            return forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, a.vec(), b.vec(), f0,
-                                                fm, r.fd_dq, r.fd_du, r.fd_dtau);
-          });
+          const bool ok =
+              frames.all_inertial()
+                  ? forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, in.base, in.joints, in.wF0,
+                                                 in.wFm, r.fd_dq, r.fd_du, r.fd_dtau)
+                  : forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base, in.joints,
+                                                 in.wF0, in.wFm, r.fd_dq, r.fd_du, r.fd_dtau);
           require(ok, "forward_dynamics_derivatives");
           return returned<Triple>(w.fdd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),

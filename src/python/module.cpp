@@ -139,6 +139,10 @@ PyData::PyData(const PyModel& m)
   r.A.setZero(nx, nx);
   r.B.setZero(nx, nu);
   for (Eigen::VectorXd* v : {&r.com, &r.point, &r.linear_momentum, &r.angular_momentum}) v->setZero(3);
+  r.in_base.setZero();
+  r.in_wF0.setZero();
+  r.in_joints.setZero(n);
+  r.in_wFm.setZero(6, num_bodies - 1);
   // every array holds the capsule, the capsule the buffers
   nb::capsule owner(new std::shared_ptr<Results>(results),
                     [](void* p) noexcept { delete static_cast<std::shared_ptr<Results>*>(p); });
