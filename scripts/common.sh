@@ -10,7 +10,7 @@ SPART_PYTHON_PACKAGES=(python3 python3-dev python3-venv python3-pip)
 # What the package is built and tested with, from PyPI: the versions CI tests (pyproject.toml also
 # accepts later minor versions of nanobind and scikit-build-core, as a user's pip picks them).
 SPART_PYTHON_BUILD_REQUIREMENTS=("nanobind==3.1.*" "scikit-build-core==1.1.*" "numpy>=2")
-SPART_PYTHON_TEST_REQUIREMENTS=(pytest "pin==${SPART_PIN_VERSION:-4.1.0}")
+SPART_PYTHON_TEST_REQUIREMENTS=(pytest "pin==${SPART_PIN_VERSION:-4.1.0}" "dask[distributed]==2026.8.*" "pyarrow==26.*" pandas matplotlib)
 
 # The sanitizer build (debug-asan) and the fuzzers (tests/fuzz): clang with libFuzzer and the
 # sanitizer runtimes.
@@ -141,7 +141,7 @@ spart_python_install() {
     "${pip[@]}" "${SPART_PYTHON_BUILD_REQUIREMENTS[@]}" ||
       { echo "spart: pip install into $venv failed (no access to PyPI?)" >&2; return 1; }
   fi
-  if ! "$venv/bin/python" -c "import pytest, pinocchio" 2>/dev/null; then
+  if ! "$venv/bin/python" -c "import pytest, pinocchio, distributed, pyarrow, pandas, matplotlib" 2>/dev/null; then
     echo "spart: installing ${SPART_PYTHON_TEST_REQUIREMENTS[*]} into $venv (PyPI), beside the build"
     "${pip[@]}" "${SPART_PYTHON_TEST_REQUIREMENTS[@]}" &
     tests=$!
