@@ -113,6 +113,21 @@ long long checked_size(const PyGrid& g, long long max_samples) {
   return k;
 }
 
+/// One of the ellipsoids of a Manipulability, after the checks every one makes: the model's sizes,
+/// the workspace's poses (`inertias`: and link inertias) for the state given (stale or none:
+/// ValueError), a finite state and result (`infinite_ok`: infinite semi-axes allowed).
+template <class Compute>
+nb::dict ellipsoid_of(PyManipulability& s, const PyModel& model, PyData& w, const char* what, bool inertias,
+                      bool infinite_ok, Compute&& compute) {
+  s.sizes.check("Manipulability", model);
+  w.check(model);
+  w.require(PyData::poses | (inertias ? unsigned(PyData::inertias) : 0u), what);
+  require_finite_state(w.kin, inertias, what);
+  const Ellipsoid<double>& e = compute();
+  require_result(e, infinite_ok, what);
+  return ellipsoid(e);
+}
+
 }  // namespace
 
 void bind_analysis(nb::module_& m) {
@@ -148,36 +163,21 @@ void bind_analysis(nb::module_& m) {
       .def_prop_ro("dimension", [](const PyManipulability& s) { return s.analysis.dimension(); },
                    "m, the number of selected rows.")
       .def("kinematic", [](PyManipulability& s, const PyModel& model, PyData& w) {
-            s.sizes.check("Manipulability", model);
-            w.check(model);
-            require_finite_state(w.kin, s.options.floating_base, "kinematic");
-            const Ellipsoid<double>& e = s.analysis.kinematic(model.model(), w.kin, w.dyn);
-            require_result(e, false, "kinematic");
-            return ellipsoid(e);
+            return ellipsoid_of(s, model, w, "kinematic", s.options.floating_base, false, [&] { return s.analysis.kinematic(model.model(), w.kin, w.dyn); });
           }, "model"_a, "data"_a,
           "The kinematic ellipsoid t^T (J J^T)^-1 t = 1 of the twists of unit-norm joint rates: semi-axes in m/s (or "
           "rad/s) per unit joint rate, measure km = prod(semi_axes) (0 at a singular pose, and when there are more "
           "rows than joints). After spart.update_kinematics (poses and, floating, link inertias; rates unused). "
           "Raises spart.DynamicsError for a non-finite state (poses, inertias) or result.")
       .def("static_force", [](PyManipulability& s, const PyModel& model, PyData& w) {
-            s.sizes.check("Manipulability", model);
-            w.check(model);
-            require_finite_state(w.kin, s.options.floating_base, "static_force");
-            const Ellipsoid<double>& e = s.analysis.static_force(model.model(), w.kin, w.dyn);
-            require_result(e, true, "static_force");
-            return ellipsoid(e);
+            return ellipsoid_of(s, model, w, "static_force", s.options.floating_base, true, [&] { return s.analysis.static_force(model.model(), w.kin, w.dyn); });
           }, "model"_a, "data"_a,
           "The static ellipsoid F^T (J J^T) F = 1 of the forces balanced by unit-norm joint torques (tau = J^T F): "
           "semi-axes 1/sigma_i (largest first; inf along a direction lost at a singular pose), measure 1/km. After "
           "spart.update_kinematics. Raises spart.DynamicsError for a non-finite state or a NaN result (infinite "
           "semi-axes are returned).")
       .def("dynamic", [](PyManipulability& s, const PyModel& model, PyData& w) {
-            s.sizes.check("Manipulability", model);
-            w.check(model);
-            require_finite_state(w.kin, true, "dynamic");
-            const Ellipsoid<double>& e = s.analysis.dynamic(model.model(), w.kin, w.dyn);
-            require_result(e, false, "dynamic");
-            return ellipsoid(e);
+            return ellipsoid_of(s, model, w, "dynamic", true, false, [&] { return s.analysis.dynamic(model.model(), w.kin, w.dyn); });
           }, "model"_a, "data"_a,
           "The dynamic ellipsoid a^T (J M^-2 J^T)^-1 a = 1 of the point's accelerations from rest under unit-norm "
           "joint torques (a = J M^-1 tau; m/s^2 per N m): semi-axes sigma_i(J M^-1), measure their product. After "

@@ -114,6 +114,55 @@ void for_each_state(const ModelXd& model, const Block& xs, Index rows, int threa
   });
 }
 
+/// Where a rollout writes: the states (B x (T + 1) x nx), and when `torques` is given the joint
+/// forces held over each step (B x T x n); ok and failed_step per row.
+struct RolloutOutput {
+  double* states;
+  double* torques;  ///< nullptr: not recorded
+  bool* ok;
+  std::int64_t* failed_step;
+};
+
+/// The rows of a rollout on `workers` threads. Row r starts at x0[r]; before each step t,
+/// set_forces(context, r, t, s, forces) sets the forces held over it from the state s (false: the
+/// row fails at t); context = make_context(thread) is each thread's own. A failed step, a state
+/// that stops being finite or a start quaternion that is not a unit one (t = 0) ends the row:
+/// NaN from there on, the other rows go on.
+template <class MakeContext, class SetForces>
+void roll(const ModelXd& model, const Block& x0, Index rows, Index steps, double h, StepIntegrator integrator,
+          int workers, const RolloutOutput& out, MakeContext&& make_context, SetForces&& set_forces) {
+  const int n = model.num_coordinates();
+  const Index nx = state_size(n);
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  parallel_rows(rows, workers, [&](Index first, Index last, int thread) {
+    PlantX plant(model);
+    ForcesX forces(model);
+    StateX s(n);
+    auto context = make_context(thread);
+    for (Index r = first; r < last; ++r) {
+      double* row = out.states + r * (steps + 1) * nx;
+      double* torques = out.torques ? out.torques + r * steps * n : nullptr;
+      Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x0.data + r * nx, nx);
+      state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
+      std::int64_t failed_at = unit_quaternion(Eigen::Map<const Eigen::VectorXd>(row, nx)) ? -1 : 0;
+      for (Index t = 0; t < steps && failed_at < 0; ++t) {
+        const bool forces_ok = set_forces(context, r, t, s, forces);
+        if (torques) Eigen::Map<Eigen::VectorXd>(torques + t * n, n) = forces.joints;
+        const bool step_ok = forces_ok && step(plant, model, s, h, forces, integrator);
+        Eigen::Map<Eigen::VectorXd> next(row + (t + 1) * nx, nx);
+        state_to_vector(s, n, next);
+        if (!step_ok || !next.allFinite()) failed_at = t;
+      }
+      if (failed_at >= 0) {  // nothing after a failed step is a state
+        Eigen::Map<Eigen::VectorXd>(row + (failed_at + 1) * nx, (steps - failed_at) * nx).setConstant(nan);
+        if (torques) Eigen::Map<Eigen::VectorXd>(torques + failed_at * n, (steps - failed_at) * n).setConstant(nan);
+      }
+      out.ok[r] = failed_at < 0;
+      out.failed_step[r] = failed_at;
+    }
+  });
+}
+
 }  // namespace
 
 void bind_batch(nb::module_& m) {
@@ -132,43 +181,13 @@ void bind_batch(nb::module_& m) {
           auto states = new_array<double>({std::size_t(rows), std::size_t(steps + 1), std::size_t(nx)});
           auto ok = new_array<bool>({std::size_t(rows)});
           auto failed_step = new_array<std::int64_t>({std::size_t(rows)});
-          double* out = states.data();
-          bool* ok_out = ok.data();
-          std::int64_t* failed_out = failed_step.data();
-          const ModelXd& mdl = model.model();
-          parallel_rows(rows, thread_count(threads, rows), [&](Index first, Index last, int) {
-            PlantX plant(mdl);
-            ForcesX forces(mdl);
-            StateX s(n);
-            for (Index r = first; r < last; ++r) {
-              double* row = out + r * (steps + 1) * nx;
-              Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
-              state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
-              // a quaternion that is not a unit one is a malformed state: the row fails at its first step
-              std::int64_t failed_at = -1;
-              if (!unit_quaternion(Eigen::Map<const Eigen::VectorXd>(row, nx))) {
-                failed_at = 0;
-                Eigen::Map<Eigen::VectorXd>(row + nx, steps * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
-              }
-              for (Index t = 0; t < steps && failed_at < 0; ++t) {
-                forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + (r * steps + t) * n, n);
-                if (has_base) forces.base = Eigen::Map<const Vector6<double>>(b.data + (r * steps + t) * 6);
-                const bool step_ok = integrator == StepIntegrator::rk4 ? plant.step(mdl, s, h, forces)
-                                                                       : plant.step_semi_implicit_euler(mdl, s, h, forces);
-                Eigen::Map<Eigen::VectorXd> next(row + (t + 1) * nx, nx);
-                state_to_vector(s, n, next);
-                if (!step_ok || !next.allFinite()) {
-                  failed_at = t;
-                  // the rest of the row is NaN: nothing after a failed step is a state
-                  Eigen::Map<Eigen::VectorXd>(row + (t + 1) * nx, (steps - t) * nx)
-                      .setConstant(std::numeric_limits<double>::quiet_NaN());
-                  break;
-                }
-              }
-              ok_out[r] = failed_at < 0;
-              failed_out[r] = failed_at;
-            }
-          });
+          roll(model.model(), x, rows, steps, h, integrator, thread_count(threads, rows),
+               {states.data(), nullptr, ok.data(), failed_step.data()}, [](int) { return 0; },
+               [&](int, Index r, Index t, const StateX&, ForcesX& forces) {
+                 forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + (r * steps + t) * n, n);
+                 if (has_base) forces.base = Eigen::Map<const Vector6<double>>(b.data + (r * steps + t) * 6);
+                 return true;
+               });
           return nb::make_tuple(states, ok, failed_step);
         }, "model"_a, "x0"_a, "taum"_a, "h"_a, nb::kw_only(), "tau0"_a = nb::none(), "integrator"_a = StepIntegrator::rk4,
         "threads"_a = 0,
@@ -201,70 +220,33 @@ void bind_batch(nb::module_& m) {
           auto torques = new_array<double>({std::size_t(rows), std::size_t(steps), std::size_t(n)});
           auto ok = new_array<bool>({std::size_t(rows)});
           auto failed_step = new_array<std::int64_t>({std::size_t(rows)});
-          double* out = states.data();
-          double* tau_out = torques.data();
-          bool* ok_out = ok.data();
-          std::int64_t* failed_out = failed_step.data();
           const ModelXd& mdl = model.model();
           // each thread its own copy of the controller (its work buffers), made here, with the GIL held
           const int workers = thread_count(threads, rows);
           std::vector<TorqueX> copies(std::size_t(workers), controller.controller);
-          parallel_rows(rows, workers, [&](Index first, Index last, int thread) {
-            PlantX plant(mdl);
-            ForcesX forces(mdl);
-            StateX s(n);
-            KinematicsX kin(mdl);  // the controller's own, as on a flight computer
-            DynamicsX dyn(mdl);
-            TorqueX& joints = copies[std::size_t(thread)];
-            const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
-            const Eigen::VectorXd none = Eigen::VectorXd::Zero(n);
-            for (Index r = first; r < last; ++r) {
-              double* row = out + r * (steps + 1) * nx;
-              Eigen::Map<Eigen::VectorXd>(row, nx) = Eigen::Map<const Eigen::VectorXd>(x.data + r * nx, nx);
-              state_from_vector(Eigen::Map<const Eigen::VectorXd>(row, nx), n, s);
-              std::int64_t failed_at = -1;
-              if (!unit_quaternion(Eigen::Map<const Eigen::VectorXd>(row, nx))) {
-                failed_at = 0;
-                Eigen::Map<Eigen::VectorXd>(row + nx, steps * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
-                Eigen::Map<Eigen::VectorXd>(tau_out + r * steps * n, steps * n).setConstant(std::numeric_limits<double>::quiet_NaN());
-              }
-              for (Index t = 0; t < steps && failed_at < 0; ++t) {
-                const Index at = (r * steps + t) * n;
-                if (t % control_every == 0) {
-                  // the state as the controller reads it (the plant's own state is not touched)
-                  update_kinematics(mdl, kin, s.base_attitude.normalized().toRotationMatrix(), s.base_position,
-                                    s.joint_positions, s.base_velocity, s.joint_rates);
-                  const Eigen::Map<const Eigen::VectorXd> target(qd.data + at, n);
-                  const bool control_ok =
-                      has_rate && has_acceleration
-                          ? joints(mdl, kin, dyn, s.joint_positions, target, Eigen::Map<const Eigen::VectorXd>(qdd.data + at, n),
-                                   Eigen::Map<const Eigen::VectorXd>(qddd.data + at, n), Vector6<double>::Zero(), zero)
-                      : has_rate
-                          ? joints(mdl, kin, dyn, s.joint_positions, target, Eigen::Map<const Eigen::VectorXd>(qdd.data + at, n),
-                                   none, Vector6<double>::Zero(), zero)
-                      : has_acceleration
-                          ? joints(mdl, kin, dyn, s.joint_positions, target, none,
-                                   Eigen::Map<const Eigen::VectorXd>(qddd.data + at, n), Vector6<double>::Zero(), zero)
-                          : joints(mdl, kin, dyn, s.joint_positions, target, none, none, Vector6<double>::Zero(), zero);
-                  forces.joints = joints.torques();
-                  if (!control_ok || !forces.joints.allFinite()) failed_at = t;
-                }
-                Eigen::Map<Eigen::VectorXd>(tau_out + at, n) = forces.joints;
-                Eigen::Map<Eigen::VectorXd> next(row + (t + 1) * nx, nx);
-                const bool step_ok = failed_at < 0 && (integrator == StepIntegrator::rk4
-                                                           ? plant.step(mdl, s, h, forces)
-                                                           : plant.step_semi_implicit_euler(mdl, s, h, forces));
-                state_to_vector(s, n, next);
-                if (!step_ok || !next.allFinite()) failed_at = t;
-                if (failed_at >= 0) {
-                  Eigen::Map<Eigen::VectorXd>(row + (t + 1) * nx, (steps - t) * nx).setConstant(std::numeric_limits<double>::quiet_NaN());
-                  Eigen::Map<Eigen::VectorXd>(tau_out + at, (steps - t) * n).setConstant(std::numeric_limits<double>::quiet_NaN());
-                }
-              }
-              ok_out[r] = failed_at < 0;
-              failed_out[r] = failed_at;
-            }
-          });
+          struct Context {  // a thread's: the controller's own kinematics, as on a flight computer
+            KinematicsX kin;
+            DynamicsX dyn;
+            TorqueX* joints;
+          };
+          const Eigen::Matrix<double, 6, Eigen::Dynamic> zero = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, mdl.num_links());
+          const Eigen::VectorXd none = Eigen::VectorXd::Zero(n);
+          roll(mdl, x, rows, steps, h, integrator, workers, {states.data(), torques.data(), ok.data(), failed_step.data()},
+               [&](int thread) { return Context{KinematicsX(mdl), DynamicsX(mdl), &copies[std::size_t(thread)]}; },
+               [&](Context& c, Index r, Index t, const StateX& s, ForcesX& forces) {
+                 if (t % control_every != 0) return true;  // held until the next control step
+                 // the state as the controller reads it (the plant's own state is not touched)
+                 update_kinematics(mdl, c.kin, s.base_attitude.normalized().toRotationMatrix(), s.base_position,
+                                   s.joint_positions, s.base_velocity, s.joint_rates);
+                 const Index at = (r * steps + t) * n;
+                 const Eigen::Map<const Eigen::VectorXd> target(qd.data + at, n),
+                     rate(has_rate ? qdd.data + at : none.data(), n),
+                     acceleration(has_acceleration ? qddd.data + at : none.data(), n);
+                 const bool control_ok = (*c.joints)(mdl, c.kin, c.dyn, s.joint_positions, target, rate, acceleration,
+                                                     Vector6<double>::Zero(), zero);
+                 forces.joints = c.joints->torques();
+                 return control_ok && forces.joints.allFinite();
+               });
           return nb::make_tuple(states, torques, ok, failed_step);
         }, "model"_a, "x0"_a, "controller"_a, "q_des"_a, "h"_a, "qdot_des"_a = nb::none(), "qddot_des"_a = nb::none(),
         nb::kw_only(), "control_every"_a = 1, "integrator"_a = StepIntegrator::rk4, "threads"_a = 0,
@@ -292,7 +274,7 @@ void bind_batch(nb::module_& m) {
           bool ok = true;
           for (std::size_t t = 0; t < u.shape[0]; ++t) {
             forces.joints = Eigen::Map<const Eigen::VectorXd>(u.data + Index(t) * n, n);
-            ok = plant.step(mdl, s, h, forces) && ok;
+            ok = step(plant, mdl, s, h, forces, StepIntegrator::rk4) && ok;
           }
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           return ok ? seconds : std::numeric_limits<double>::quiet_NaN();

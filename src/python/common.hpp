@@ -137,9 +137,8 @@ struct PyData {
   DerivativesX derivatives;
   InverseInertiaX inverse;
   LinearizationX linearization;
-  ForcesX forces;                      ///< zero loads, filled per call
+  ForcesX forces;                      ///< the loads of a linearize_step call
   StateX state, next_state;            ///< a state to linearize at, and the step's end
-  Eigen::Matrix<double, 6, Eigen::Dynamic> zero_link_wrenches;
   std::shared_ptr<Results> results;
   // The results' arrays (each a view of a buffer in `results`).
   nb::object H, C, Hinv, N, Ndot, J0, Jm, J0dot, Jmdot, tau0, taum, u0dot, umdot, fid_u0dot, fid_taum, id_dq, id_du,
@@ -194,6 +193,13 @@ template <class X>
 bool unit_quaternion(const X& x) {
   const double norm = std::sqrt(x(0) * x(0) + x(1) * x(1) + x(2) * x(2) + x(3) * x(3));
   return !std::isfinite(norm) || std::abs(norm - 1.0) <= 1e-6;
+}
+/// One plant step by the integrator asked for (FloatingBasePlant::step or
+/// step_semi_implicit_euler); false as they return it.
+inline bool step(PlantX& plant, const ModelXd& model, StateX& s, double h, const ForcesX& forces,
+                 StepIntegrator integrator) noexcept {
+  return integrator == StepIntegrator::rk4 ? plant.step(model, s, h, forces)
+                                           : plant.step_semi_implicit_euler(model, s, h, forces);
 }
 /// A ValueError for a flat state whose quaternion is not a unit one.
 void check_state(const VectorMap& x, const char* name);

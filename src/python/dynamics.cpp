@@ -129,12 +129,8 @@ void bind_dynamics(nb::module_& m) {
           w.require(PyData::kinematic_state, "inverse_dynamics_derivatives");
           const Loads in = loads(w, u0dot, "u0dot", umdot, "umdot", wF0, wFm);
           Results& r = *w.results;
-          if (frames.all_inertial())  // the C++ call of the default frames (what spart bench times)
-            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, in.base, in.joints, in.wF0, in.wFm,
-                                         r.id_dq, r.id_du, r.id_dudot);
-          else
-            inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base, in.joints, in.wF0,
-                                         in.wFm, r.id_dq, r.id_du, r.id_dudot);
+          inverse_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base, in.joints, in.wF0,
+                                       in.wFm, r.id_dq, r.id_du, r.id_dudot);
           return returned<Triple>(w.idd_out);
         }, "model"_a, "data"_a, "u0dot"_a, "umdot"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),
         "frames"_a = nb::none(),
@@ -148,12 +144,8 @@ void bind_dynamics(nb::module_& m) {
           w.require(PyData::kinematic_state, "forward_dynamics_derivatives");
           const Loads in = loads(w, tau0, "tau0", taum, "taum", wF0, wFm);
           Results& r = *w.results;
-          const bool ok =
-              frames.all_inertial()
-                  ? forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, in.base, in.joints, in.wF0,
-                                                 in.wFm, r.fd_dq, r.fd_du, r.fd_dtau)
-                  : forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base, in.joints,
-                                                 in.wF0, in.wFm, r.fd_dq, r.fd_du, r.fd_dtau);
+          const bool ok = forward_dynamics_derivatives(model.model(), w.kin, w.dyn, w.derivatives, frames, in.base,
+                                                       in.joints, in.wF0, in.wFm, r.fd_dq, r.fd_du, r.fd_dtau);
           require(ok, "forward_dynamics_derivatives");
           return returned<Triple>(w.fdd_out);
         }, "model"_a, "data"_a, "tau0"_a, "taum"_a, "wF0"_a = nb::none(), "wFm"_a = nb::none(),

@@ -125,7 +125,6 @@ PyData::PyData(const PyModel& m)
     : num_bodies(m.model().num_bodies()), num_coordinates(m.model().num_coordinates()), kin(m.model()),
       dyn(m.model()), derivatives(m.model()), inverse(m.model()), linearization(m.model()), forces(m.model()),
       state(m.model().num_coordinates()), next_state(m.model().num_coordinates()),
-      zero_link_wrenches(Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, m.model().num_links())),
       results(std::make_shared<Results>()) {
   const Eigen::Index n = num_coordinates, nu = 6 + n, nx = 12 + 2 * n;
   Results& r = *results;

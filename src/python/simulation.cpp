@@ -12,27 +12,25 @@ namespace {
 using Index = Eigen::Index;
 
 /// The loads of a step, into forces (held by the caller): None is zero.
-void set_forces(const PyData& w, ArrayLike taum, ArrayLike tau0, ArrayLike wF0, ArrayLike wFm,
+void set_forces(const ModelXd& model, ArrayLike taum, ArrayLike tau0, ArrayLike wF0, ArrayLike wFm,
                 const ForceFrames& frames, ForcesX& f) {
-  const int n = w.num_coordinates;
+  const int n = model.num_coordinates(), links = model.num_links();
   f.frames = frames;
   if (taum.is_none()) f.joints.setZero(n); else f.joints = input(taum, "taum", n).vec();
   if (tau0.is_none()) f.base.setZero(); else f.base = input(tau0, "tau0", 6).vec();
   if (wF0.is_none()) f.base_wrench.setZero(); else f.base_wrench = input(wF0, "wF0", 6).vec();
-  if (wFm.is_none()) f.link_wrenches.setZero(6, w.num_bodies - 1);
-  else f.link_wrenches = input(wFm, "wFm", 6, w.num_bodies - 1).map();
+  if (wFm.is_none()) f.link_wrenches.setZero(6, links);
+  else f.link_wrenches = input(wFm, "wFm", 6, links).map();
 }
 
 /// spart.Plant: a FloatingBasePlant and the forces it holds over a step.
 struct PyPlant {
   explicit PyPlant(const PyModel& m)
-      : model(m), plant(m.model()), forces(m.model()), state(m.model().num_coordinates()),
-        layout(m) {}
+      : model(m), plant(m.model()), forces(m.model()), state(m.model().num_coordinates()) {}
   PyModel model;
   PlantX plant;
   ForcesX forces;
   StateX state;
-  PyData layout;  // sizes and zero wrenches for set_forces
 };
 
 }  // namespace
@@ -93,11 +91,9 @@ void bind_simulation(nb::module_& m) {
             const Input in = input(x, "x", state_size(n));
             check_state(in.vec(), "x");
             if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
-            set_forces(p.layout, taum, tau0, wF0, wFm, frames, p.forces);
+            set_forces(p.model.model(), taum, tau0, wF0, wFm, frames, p.forces);
             state_from_vector(in.vec(), n, p.state);
-            const bool ok = integrator == StepIntegrator::rk4
-                                ? p.plant.step(p.model.model(), p.state, h, p.forces)
-                                : p.plant.step_semi_implicit_euler(p.model.model(), p.state, h, p.forces);
+            const bool ok = step(p.plant, p.model.model(), p.state, h, p.forces, integrator);
             if (!ok) throw DynamicsError("Plant.step failed: forward dynamics failed at a stage (a non-finite state or force, or a joint that moves no inertia)");
             auto out = new_array<double>({std::size_t(state_size(n))});
             state_to_vector(p.state, n, Eigen::Map<Eigen::VectorXd>(out.data(), state_size(n)));
@@ -115,7 +111,7 @@ void bind_simulation(nb::module_& m) {
           const Input in = input(x, "x", state_size(n));
           check_state(in.vec(), "x");
           if (!(h > 0) || !std::isfinite(h)) throw nb::value_error(("h: expected a positive step, got " + std::to_string(h)).c_str());
-          set_forces(w, taum, tau0, wF0, wFm, frames, w.forces);
+          set_forces(model.model(), taum, tau0, wF0, wFm, frames, w.forces);
           state_from_vector(in.vec(), n, w.state);
           StateX& next = w.next_state;
           Results& r = *w.results;

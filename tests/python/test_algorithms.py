@@ -85,7 +85,6 @@ def test_jacobian_against_finite_differences_of_the_point(system):
     # the point's velocity along u = e_k: central differences along the tangent that u moves
     h = 1e-6
     n = model.num_coordinates
-    R0 = state[0]
     for k in range(6 + n):
         # u0 = [w (base frame); r0dot (inertial)]: the same tangent as moved() for the base
         delta = np.zeros(6 + n)
@@ -97,7 +96,6 @@ def test_jacobian_against_finite_differences_of_the_point(system):
         v = (points[0] - points[1]) / (2 * h)
         # central differences: error ~ h^2 |p'''| ~ 1e-12 m/s; round-off ~ 1e-16 / 1e-6 = 1e-10
         assert np.abs(J[3:, k] - v).max() < 1e-8, k
-    del R0
 
 
 def test_twists_are_n_times_u(system):
@@ -162,10 +160,11 @@ def test_inverse_dynamics_derivatives_against_finite_differences(system, rng):
 
     h = 1e-6
     scale = max(1.0, np.abs(dq).max(), np.abs(du).max())
-    # central differences: truncation ~ h^2 = 1e-12, round-off ~ 1e-16 |tau| / h ~ 1e-9
-    assert np.abs(dq - central(lambda d: tau_at(delta=d), np.zeros(6 + n), h)).max() < 1e-6 * scale
-    assert np.abs(du - central(lambda u: tau_at(u=u), np.r_[state[3], state[4]], h)).max() < 1e-6 * scale
-    assert np.abs(dudot - central(lambda a: tau_at(udot=a), np.r_[u0dot, umdot], h)).max() < 1e-6 * scale
+    # central differences: truncation ~ h^2 = 1e-12, round-off ~ 1e-16 |tau| / h ~ 1e-10 of the
+    # scale (measured up to 6e-10 relative in the forward-dynamics twin below): 1e-8 leaves ~20 x
+    assert np.abs(dq - central(lambda d: tau_at(delta=d), np.zeros(6 + n), h)).max() < 1e-8 * scale
+    assert np.abs(du - central(lambda u: tau_at(u=u), np.r_[state[3], state[4]], h)).max() < 1e-8 * scale
+    assert np.abs(dudot - central(lambda a: tau_at(udot=a), np.r_[u0dot, umdot], h)).max() < 1e-8 * scale
 
 
 def test_forward_dynamics_derivatives_against_finite_differences(system, rng):
@@ -185,9 +184,10 @@ def test_forward_dynamics_derivatives_against_finite_differences(system, rng):
 
     h = 1e-6
     scale = max(1.0, np.abs(dq).max(), np.abs(du).max(), np.abs(dtau).max())
-    assert np.abs(dq - central(lambda d: udot_at(delta=d), np.zeros(6 + n), h)).max() < 1e-5 * scale
-    assert np.abs(du - central(lambda u: udot_at(u=u), np.r_[state[3], state[4]], h)).max() < 1e-5 * scale
-    assert np.abs(dtau - central(lambda t: udot_at(tau=t), np.r_[tau0, taum], h)).max() < 1e-5 * scale
+    # measured up to 6e-10 of the scale on these models and states: 1e-8 leaves ~17 x
+    assert np.abs(dq - central(lambda d: udot_at(delta=d), np.zeros(6 + n), h)).max() < 1e-8 * scale
+    assert np.abs(du - central(lambda u: udot_at(u=u), np.r_[state[3], state[4]], h)).max() < 1e-8 * scale
+    assert np.abs(dtau - central(lambda t: udot_at(tau=t), np.r_[tau0, taum], h)).max() < 1e-8 * scale
 
 
 def test_results_are_the_workspaces_arrays_read_only():

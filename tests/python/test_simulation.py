@@ -160,9 +160,10 @@ def test_linearize_step_against_finite_differences_of_the_step(rng, integrator):
         d[k] = e
         fdB[:, k] = (tangent_difference(model, x_next, step(x, tau + d))
                      - tangent_difference(model, x_next, step(x, tau - d))) / (2 * e)
-    # central differences of a step: truncation ~ e^2, round-off ~ 1e-16 / e = 1e-10 per entry
-    assert np.abs(A - fdA).max() < 1e-6 * max(1, np.abs(A).max())
-    assert np.abs(B - fdB).max() < 1e-6 * max(1, np.abs(B).max())
+    # central differences of a step: truncation ~ e^2 = 1e-12, round-off ~ 1e-16 / e = 1e-10 per entry
+    errA = np.abs(A - fdA).max() / max(1, np.abs(A).max())
+    errB = np.abs(B - fdB).max() / max(1, np.abs(B).max())
+    assert errA < 1e-8 and errB < 1e-8, (errA, errB)
 
 
 def test_rollout_inputs_checked(rng):
