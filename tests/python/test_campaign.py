@@ -158,6 +158,79 @@ def test_killed_worker_loses_nothing(tmp_path, reference, client):
     assert killed and result.complete and not result.lost
     _same(campaign.read(tmp_path / "out"), df)
     client.wait_for_workers(2, timeout=30)  # the nanny restarts it for the next tests
+    # the restarted worker keeps the engine's worker settings
+    assert all(_lightened(c) for c in client.run(_callback_periods).values())
+
+
+def _callback_periods(dask_worker):
+    """A worker's periodic callbacks and their periods, ms."""
+    return {name: pc.callback_time for name, pc in dask_worker.periodic_callbacks.items()}
+
+
+def _lightened(periods):
+    """engine.WORKER_CONFIG in effect: no statistical profiler, ticks and monitors slowed down."""
+    return ("profile" not in periods and periods["tick"] == 1000 and periods["memory_monitor"] == 1000
+            and periods["monitor"] == 2000)
+
+
+def test_local_cluster_workers_run_without_the_profiler(client):
+    periods = client.run(_callback_periods)
+    assert len(periods) == 2 and all(_lightened(p) for p in periods.values()), periods
+    import dask
+
+    assert dask.config.get("distributed.admin.tick.interval") == "20ms"  # this process's config untouched
+
+
+def test_existing_cluster_by_its_address(tmp_path, reference):
+    """The route of docs/campaigns.md on loopback: `dask scheduler`, `dask worker` started with
+    engine.worker_environment(), `run --scheduler ADDR`: the same dataset, the settings in effect."""
+    import subprocess
+    import sys
+    import time
+
+    from dask.distributed import Client
+
+    spec, df = reference
+    address_file = tmp_path / "scheduler.json"
+    env = dict(os.environ, **engine.worker_environment())
+    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    procs = [subprocess.Popen([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
+                               "--no-dashboard", "--scheduler-file", str(address_file)], **quiet)]
+    try:
+        deadline = time.monotonic() + 60
+        while not address_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        address = json.loads(address_file.read_text())["address"]
+        procs.append(subprocess.Popen([sys.executable, "-m", "dask", "worker", address, "--nworkers", "1",
+                                       "--nthreads", "1", "--no-dashboard"], env=env, **quiet))
+        with Client(address) as c:
+            c.wait_for_workers(1, timeout=60)
+            def periods_of(dask_worker):  # nested, so pickled by value: that worker cannot import this module
+                return {name: pc.callback_time for name, pc in dask_worker.periodic_callbacks.items()}
+
+            periods = c.run(periods_of)
+            assert len(periods) == 1 and all(_lightened(p) for p in periods.values()), periods
+        out = tmp_path / "out"
+        assert cli.main(["run", spec.path, "--out", str(out), "--scheduler", address, "--quiet", "--no-report"]) == 0
+        _same(campaign.read(out), df)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+
+
+def test_chunks_shrink_towards_the_end():
+    """Guided chunking: about chunk_seconds a chunk, never more than the remaining cases over twice
+    the workers, so the workers finish together."""
+    spec = campaign.load(os.path.join(os.path.dirname(__file__), "..", "..", "examples", "campaign", "nps.toml"))
+    chunker = engine._Chunker(spec.with_cases(40), range(40), workers=2)
+    chunker.measured([dict(wall_seconds=0.25)])  # 4 cases a second of chunk_seconds
+    sizes = []
+    while (chunk := chunker.next()) is not None:
+        sizes.append(len(chunk))
+    assert sum(sizes) == 40 and sizes[0] == round(spec.chunk_seconds / 0.25)
+    assert sizes == sorted(sizes, reverse=True) and sizes[-4:] == [1, 1, 1, 1]
 
 
 class _Stop(Exception):
@@ -423,3 +496,4 @@ def test_report(tmp_path, reference):
     assert (path.parent / "scatter_path_error_max.png").exists()
     assert "stiffness" in text  # the path error's most influential parameter
     assert len(pd.read_parquet(out)) == 12  # the report does not get in the dataset's way
+

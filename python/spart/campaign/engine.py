@@ -248,17 +248,45 @@ class _Chunker:
         else:
             per_case = self.seconds / self.count if self.count else self.guess
             size = max(1, round(self.spec.chunk_seconds / max(per_case, 1e-6)))
-            size = min(size, max(1, math.ceil(len(self.todo) / self.workers)))  # keep all workers busy at the end
+            # guided: towards the end chunks shrink to single cases, so that the workers finish together
+            size = min(size, max(1, math.ceil(len(self.todo) / (2 * self.workers))))
         return [self.todo.popleft() for _ in range(min(size, len(self.todo)))]
 
 
+# A case holds the GIL for most of its run (the plant loop is Python calling spart), and each
+# wake-up of a worker's event loop takes the GIL from it: with Dask's defaults (the statistical
+# profiler every 10 ms, event-loop ticks every 20 ms, memory and system monitors) a case ran about
+# 15 % slower in a worker than alone, with these about 1 % (docs/performance.md, Campaigns); the
+# idle scheduler's CPU falls from about 5 % of a core to 1 %. What is given up: the dashboard's
+# profiles, and memory limits checked each second rather than ten times. Workers of an existing
+# cluster take the same settings from their environment (docs/campaigns.md).
+WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
+
+
+def worker_environment():
+    """WORKER_CONFIG as the environment variables a `dask worker` reads when it starts."""
+    return {"DASK_" + key.upper().replace(".", "__").replace("-", "_"): str(value)
+            for key, value in WORKER_CONFIG.items()}
+
+
 def _local_cluster(workers):
+    import copy
     import logging
 
+    import dask
     from dask.distributed import LocalCluster
 
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=":0", silence_logs=logging.ERROR)
+    # The scheduler (in this process) reads it as it starts; each nanny hands the worker it starts,
+    # a restarted one too, the config it is given: a whole copy, since it merges only the top level.
+    with dask.config.set(WORKER_CONFIG):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=":0", silence_logs=logging.ERROR,
+                            config=copy.deepcopy(dask.config.config))
 
 
 def run(spec: Spec, out, cases=None, workers=None, scheduler=None, client=None, resume=False, progress=True,
