@@ -497,3 +497,12 @@ def test_report(tmp_path, reference):
     assert "stiffness" in text  # the path error's most influential parameter
     assert len(pd.read_parquet(out)) == 12  # the report does not get in the dataset's way
 
+
+def test_bench_times_every_engine(reference, capsys):
+    spec, _ = reference
+    assert cli.main(["bench", spec.path, "--cases", "3", "--rounds", "1", "--workers", "1", "--json"]) == 0
+    results = json.loads(capsys.readouterr().out)["results"]
+    assert [r["engine"] for r in results] == ["plain loop", "engine, this process", "engine, 1 worker"]
+    for r in results:
+        assert r["cases"] == 3 and r["median_cases_per_s"] > 0 and r["median_cpu_per_case_ms"] > 0
+    assert results[0]["median_wall_vs_loop"] == 1.0

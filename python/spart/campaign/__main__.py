@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import json
 import math
+import multiprocessing
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -51,29 +54,86 @@ def _report(a):
     return 0
 
 
-def _bench(a):
-    """Cases per second: this process's loop, then local clusters of 1..W workers."""
-    spec = load(a.spec)
-    print(f"{spec.name}: {a.cases} cases per engine, {os.cpu_count()} cores")
-    rates = {}
-    for workers in [0] + list(range(1, a.workers + 1)):
-        with tempfile.TemporaryDirectory() as out:
-            client = cluster = None
-            if workers:
-                from dask.distributed import Client
+def _cpu_seconds():
+    """CPU time of this process and of its children (the local clusters' scheduler, client, nannies
+    and workers)."""
+    import psutil  # a dependency of dask.distributed
 
-                cluster = engine._local_cluster(workers)
-                client = Client(cluster)
-            start = time.perf_counter()
-            result = engine.run(spec, out, cases=a.cases, client=client, workers=workers, progress=False)
-            seconds = time.perf_counter() - start
-            if client is not None:
-                client.close()
-                cluster.close()
-        rate = result.ran / seconds
-        rates[workers] = rate
-        label = "single process loop" if workers == 0 else f"local cluster, {workers} worker{'s' * (workers > 1)}"
-        print(f"  {label:28s} {rate:7.2f} cases/s  ({seconds:.2f} s, x{rate / rates[0]:.2f})")
+    me = psutil.Process()
+    total = 0.0
+    for p in [me] + me.children(recursive=True):
+        try:
+            t = p.cpu_times()
+            total += t.user + t.system
+        except psutil.Error:
+            pass
+    return total
+
+
+def _bench(a):
+    """Cases per second in interleaved rounds: a plain loop of the cases (the scenario alone,
+    nothing written), the engine in one process, then local clusters of 1..W workers (started anew
+    each round, before the clock), each engine writing its Parquet dataset; besides wall time, the
+    CPU time of every process of the run per case (docs/campaigns.md, Speed)."""
+    from dask.distributed import Client
+
+    spec = load(a.spec).with_cases(a.cases)
+    engines = ["plain loop", "engine, this process"] + [f"engine, {w} worker{'s' * (w > 1)}"
+                                                         for w in range(1, a.workers + 1)]
+    # The loop and the in-process engine run in a process of their own, as a user's script would
+    # (in this one, a local cluster's scheduler shares the interpreter), and only the cluster being
+    # timed exists (an idle one still takes CPU from the other vCPU).
+    alone = concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+    runs = {e: [] for e in engines}  # per engine and round: (wall s, CPU s, summed case wall s)
+    try:
+        alone.submit(engine.time_cases, spec.with_cases(1), None).result()  # imports, before the clock
+        for k in range(a.rounds):
+            for i in [(j + k) % len(engines) for j in range(len(engines))]:  # each round's order rotated
+                name = engines[i]
+                with tempfile.TemporaryDirectory() as out:
+                    if i < 2:
+                        seconds, cpu, rows = alone.submit(engine.time_cases, spec, out if i else None).result()
+                    else:
+                        with engine._local_cluster(i - 1) as cluster, Client(cluster) as client:
+                            client.run(engine.time_cases, spec.with_cases(1), None)  # imports, off the clock
+                            time.sleep(1.0)  # the processes' start settles
+                            cpu, start = _cpu_seconds(), time.perf_counter()
+                            engine.run(spec, out, client=client, progress=False)
+                            seconds, cpu = time.perf_counter() - start, _cpu_seconds() - cpu
+                        rows = engine.read(out).to_dict("records")
+                if len(rows) != spec.cases:
+                    raise RuntimeError(f"{name}: {len(rows)} of {spec.cases} cases in the dataset")
+                runs[name].append((seconds, cpu, sum(r["wall_seconds"] for r in rows)))
+    finally:
+        alone.shutdown()
+    med = statistics.median
+    loop = runs["plain loop"]
+    results = []
+    for i, name in enumerate(engines):
+        workers = max(i - 1, 1)
+        r = runs[name]
+        results.append(dict(
+            engine=name, cases=spec.cases, rounds=a.rounds,
+            best_cases_per_s=max(spec.cases / s for s, _, _ in r),
+            median_cases_per_s=med([spec.cases / s for s, _, _ in r]),
+            # the same round's loop: the machine's drift cancels
+            median_wall_vs_loop=med([ls / s for (s, _, _), (ls, _, _) in zip(r, loop)]),
+            median_cpu_per_case_ms=med([1e3 * c / spec.cases for _, c, _ in r]),
+            median_cpu_vs_loop=med([c / lc for (_, c, _), (_, lc, _) in zip(r, loop)]),
+            # worker time not spent in a case: scheduling, transfers, idle ends, writes in this process
+            median_outside_cases=med([workers * s / w - 1 for s, _, w in r])))
+    if a.json:
+        print(json.dumps(dict(spec=spec.name, cores=os.cpu_count(), results=results), indent=1))
+        return 0
+    print(f"{spec.name}: {spec.cases} cases per engine and round, {a.rounds} interleaved rounds, "
+          f"{os.cpu_count()} cores. Medians over the rounds of: cases/s, that against the same round's "
+          "plain loop, CPU time of all processes per case and against the loop's, worker time outside "
+          "the cases.")
+    print(f"  {'':22s} {'best/s':>7s} {'cases/s':>7s} {'x loop':>7s} {'CPU ms':>7s} {'x loop':>7s} {'outside':>8s}")
+    for r in results:
+        print(f"  {r['engine']:22s} {r['best_cases_per_s']:7.2f} {r['median_cases_per_s']:7.2f} "
+              f"{r['median_wall_vs_loop']:7.3f} {r['median_cpu_per_case_ms']:7.1f} {r['median_cpu_vs_loop']:7.3f} "
+              f"{100 * r['median_outside_cases']:7.1f}%")
     return 0
 
 
@@ -104,8 +164,10 @@ def main(argv=None):
     t.set_defaults(func=_report)
     b = sub.add_parser("bench", help="cases per second: one process vs local clusters")
     b.add_argument("spec")
-    b.add_argument("--cases", type=int, default=40)
+    b.add_argument("--cases", type=int, default=20, help="cases per engine and round (default 20)")
+    b.add_argument("--rounds", type=int, default=5, help="interleaved rounds (default 5)")
     b.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="up to this many workers")
+    b.add_argument("--json", action="store_true", help="print the results as JSON")
     b.set_defaults(func=_bench)
     a = p.parse_args(argv)
     if getattr(a, "scheduler", None) and a.workers is not None:

@@ -374,6 +374,18 @@ def _run_dask(spec, todo, record, workers, scheduler, client, on_chunk):
     return lost
 
 
+def time_cases(spec: Spec, out=None):
+    """(wall s, CPU s of this process, rows) of the spec's cases: a plain loop of run_case with out
+    None, else the engine in this process writing its dataset to out (what the bench times)."""
+    cpu, start = time.process_time(), time.perf_counter()
+    if out is None:
+        rows = [run_case(spec, k) for k in range(spec.cases)]
+    else:
+        run(spec, out, workers=0, progress=False)
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return seconds, cpu, rows if out is None else read(out).to_dict("records")
+
+
 def rerun(spec: Spec, case: int, log_path=None) -> dict:
     """One case alone, in this process: the same row as the dataset's (bit for bit, wall time aside)."""
     if not 0 <= case:
