@@ -75,10 +75,17 @@ def _same(a, b):
     pd.testing.assert_frame_equal(a, b, check_exact=True)
 
 
+_ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+_CONFIG_BEFORE = {}
+
+
 @pytest.fixture(scope="module")
 def client():
+    import dask
     from dask.distributed import Client
 
+    _CONFIG_BEFORE.update(tick=dask.config.get("distributed.admin.tick.interval"),
+                          profile=dask.config.get("distributed.worker.profile.enabled"))
     cluster = engine._local_cluster(2)
     c = Client(cluster)
     yield c
@@ -178,7 +185,17 @@ def test_local_cluster_workers_run_without_the_profiler(client):
     assert len(periods) == 2 and all(_lightened(p) for p in periods.values()), periods
     import dask
 
-    assert dask.config.get("distributed.admin.tick.interval") == "20ms"  # this process's config untouched
+    # this process's config is what it was before the module's cluster started
+    assert dask.config.get("distributed.admin.tick.interval") == _CONFIG_BEFORE["tick"]
+    assert dask.config.get("distributed.worker.profile.enabled") == _CONFIG_BEFORE["profile"]
+
+
+def test_documented_worker_environment_is_the_engine_s():
+    """docs/campaigns.md's export line for the workers of an existing cluster."""
+    text = open(os.path.join(_ROOT, "docs", "campaigns.md")).read()
+    line = text[text.index("export DASK_"):].split("\n# ")[0].replace("\\\n", " ")
+    documented = dict(item.split("=", 1) for item in line.split()[1:])
+    assert documented == engine.worker_environment()
 
 
 def test_existing_cluster_by_its_address(tmp_path, reference):
@@ -186,25 +203,25 @@ def test_existing_cluster_by_its_address(tmp_path, reference):
     engine.worker_environment(), `run --scheduler ADDR`: the same dataset, the settings in effect."""
     import subprocess
     import sys
-    import time
 
     from dask.distributed import Client
 
     spec, df = reference
     address_file = tmp_path / "scheduler.json"
     env = dict(os.environ, **engine.worker_environment())
-    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    procs = [subprocess.Popen([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
-                               "--no-dashboard", "--scheduler-file", str(address_file)], **quiet)]
+    logs = {name: open(tmp_path / f"{name}.log", "w") for name in ("scheduler", "worker")}
+    dask_cli = [sys.executable, "-m", "dask"]
+    procs = {"scheduler": subprocess.Popen(dask_cli + ["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                                       "--scheduler-file", str(address_file)],
+                                           stdout=logs["scheduler"], stderr=subprocess.STDOUT)}
     try:
-        deadline = time.monotonic() + 60
-        while not address_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        address = json.loads(address_file.read_text())["address"]
-        procs.append(subprocess.Popen([sys.executable, "-m", "dask", "worker", address, "--nworkers", "1",
-                                       "--nthreads", "1", "--no-dashboard"], env=env, **quiet))
-        with Client(address) as c:
+        procs["worker"] = subprocess.Popen(dask_cli + ["worker", "--scheduler-file", str(address_file), "--nworkers", "1",
+                                                       "--nthreads", "1", "--no-dashboard"],
+                                           env=env, stdout=logs["worker"], stderr=subprocess.STDOUT)
+        with Client(scheduler_file=str(address_file), timeout=60) as c:  # waits for the file to be whole
+            address = c.scheduler.address
             c.wait_for_workers(1, timeout=60)
+
             def periods_of(dask_worker):  # nested, so pickled by value: that worker cannot import this module
                 return {name: pc.callback_time for name, pc in dask_worker.periodic_callbacks.items()}
 
@@ -213,24 +230,39 @@ def test_existing_cluster_by_its_address(tmp_path, reference):
         out = tmp_path / "out"
         assert cli.main(["run", spec.path, "--out", str(out), "--scheduler", address, "--quiet", "--no-report"]) == 0
         _same(campaign.read(out), df)
+    except BaseException:
+        for name, f in logs.items():
+            f.flush()
+            print(f"--- {name} log\n" + (tmp_path / f"{name}.log").read_text()[-3000:])
+        raise
     finally:
-        for p in reversed(procs):
-            p.terminate()
-        for p in procs:
-            p.wait(timeout=30)
+        for name in ("worker", "scheduler"):  # the worker first, so that it does not outlive its scheduler
+            if name in procs:
+                procs[name].terminate()
+                try:
+                    procs[name].wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    procs[name].kill()
+                    procs[name].wait()
+            logs[name].close()
 
 
-def test_chunks_shrink_towards_the_end():
-    """Guided chunking: about chunk_seconds a chunk, never more than the remaining cases over twice
-    the workers, so the workers finish together."""
-    spec = campaign.load(os.path.join(os.path.dirname(__file__), "..", "..", "examples", "campaign", "nps.toml"))
-    chunker = engine._Chunker(spec.with_cases(40), range(40), workers=2)
-    chunker.measured([dict(wall_seconds=0.25)])  # 4 cases a second of chunk_seconds
-    sizes = []
-    while (chunk := chunker.next()) is not None:
-        sizes.append(len(chunk))
-    assert sum(sizes) == 40 and sizes[0] == round(spec.chunk_seconds / 0.25)
-    assert sizes == sorted(sizes, reverse=True) and sizes[-4:] == [1, 1, 1, 1]
+def test_chunks_shrink_towards_the_end(tmp_path):
+    """Guided chunking with several workers: about chunk_seconds a chunk, never more than the
+    remaining cases over twice the workers, so the workers finish together; one worker keeps
+    whole chunks."""
+    spec = _spec(tmp_path, SPEC.replace("chunk_size = 2", "chunk_seconds = 1.0")).with_cases(40)
+    for workers in (1, 2):
+        chunker = engine._Chunker(spec, range(40), workers=workers)
+        chunker.measured([dict(wall_seconds=0.25)])  # 4 cases in chunk_seconds
+        sizes, left = [], 40
+        while (chunk := chunker.next()) is not None:
+            if workers > 1:
+                assert len(chunk) <= max(1, math.ceil(left / (2 * workers)))
+            sizes.append(len(chunk))
+            left -= len(chunk)
+        assert sum(sizes) == 40 and sizes[0] == 4
+        assert sizes == ([4] * 10 if workers == 1 else [4] * 7 + [3, 3, 2, 1, 1, 1, 1])
 
 
 class _Stop(Exception):
@@ -500,9 +532,23 @@ def test_report(tmp_path, reference):
 
 def test_bench_times_every_engine(reference, capsys):
     spec, _ = reference
-    assert cli.main(["bench", spec.path, "--cases", "3", "--rounds", "1", "--workers", "1", "--json"]) == 0
+    assert cli.main(["bench", spec.path, "--cases", "3", "--rounds", "2", "--workers", "1", "--json"]) == 0
     results = json.loads(capsys.readouterr().out)["results"]
     assert [r["engine"] for r in results] == ["plain loop", "engine, this process", "engine, 1 worker"]
     for r in results:
-        assert r["cases"] == 3 and r["median_cases_per_s"] > 0 and r["median_cpu_per_case_ms"] > 0
-    assert results[0]["median_wall_vs_loop"] == 1.0
+        assert r["cases"] == 3 and r["rounds"] == 2 and r["median_cases_per_s"] > 0 and r["median_cpu_per_case_ms"] > 0
+    assert cli.main(["bench", spec.path, "--rounds", "0"]) == 2
+
+
+def test_bench_summary_pairs_each_round_with_its_loop():
+    """Two rounds at different machine speeds: each engine's ratio is taken against the same
+    round's loop (1.1 in both), not across rounds."""
+    runs = {"plain loop": [(10.0, 9.0, 9.9, 1), (20.0, 18.0, 19.8, 1)],
+            "engine, 2 workers": [(6.0, 11.0, 11.0, 2), (12.0, 22.0, 22.0, 2)],
+            "engine, 1 worker": [(11.0, 9.9, 10.89, 1), (22.0, 19.8, 21.78, 1)]}
+    loop, two, one = cli._summary(runs, cases=10)
+    assert loop["median_time_vs_loop"] == 1.0 and loop["median_cases_per_s"] == 0.75
+    assert one["median_time_vs_loop"] == pytest.approx(1.1) and one["median_cpu_vs_loop"] == pytest.approx(1.1)
+    assert one["median_outside_cases"] == pytest.approx(1 / 0.99 - 1)
+    assert two["median_time_vs_loop"] == pytest.approx(0.6) and two["best_cases_per_s"] == pytest.approx(10 / 6)
+    assert two["median_outside_cases"] == pytest.approx(12 / 11 - 1)

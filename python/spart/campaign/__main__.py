@@ -54,85 +54,98 @@ def _report(a):
     return 0
 
 
-def _cpu_seconds():
-    """CPU time of this process and of its children (the local clusters' scheduler, client, nannies
-    and workers)."""
+def _processes():
+    """This process and its children (the local cluster's scheduler and client live here; nannies
+    and workers are children), to be sampled before and after a run."""
     import psutil  # a dependency of dask.distributed
 
     me = psutil.Process()
-    total = 0.0
-    for p in [me] + me.children(recursive=True):
-        try:
-            t = p.cpu_times()
-            total += t.user + t.system
-        except psutil.Error:
-            pass
-    return total
+    return [me] + me.children(recursive=True)
+
+
+def _cpu_seconds(processes):
+    """CPU time of each of `processes` (user + system); a process that has gone raises: its time
+    would be missing from the difference."""
+    import psutil
+
+    try:
+        return [sum(p.cpu_times()[:2]) for p in processes]
+    except psutil.NoSuchProcess as e:
+        raise RuntimeError(f"a process of the run ended during it ({e}): its CPU time cannot be counted") from e
+
+
+def _summary(runs, cases):
+    """Per engine, medians over the rounds from runs[engine] = [(wall s, CPU s, summed case wall s,
+    workers) per round], each against the same round's plain loop (the first engine), so that the
+    machine's drift cancels: time_vs_loop (above 1: slower than the loop), cpu_vs_loop, and
+    outside_cases, the workers' time not spent in a case (scheduling, transfers, the idle end)."""
+    med = statistics.median
+    loop = next(iter(runs.values()))
+    return [dict(engine=name, cases=cases, rounds=len(r),
+                 best_cases_per_s=max(cases / s for s, _, _, _ in r),
+                 median_cases_per_s=med([cases / s for s, _, _, _ in r]),
+                 median_time_vs_loop=med([s / ls for (s, _, _, _), (ls, _, _, _) in zip(r, loop)]),
+                 median_cpu_per_case_ms=med([1e3 * c / cases for _, c, _, _ in r]),
+                 median_cpu_vs_loop=med([c / lc for (_, c, _, _), (_, lc, _, _) in zip(r, loop)]),
+                 median_outside_cases=med([w * s / inside - 1 for s, _, inside, w in r]))
+            for name, r in runs.items()]
 
 
 def _bench(a):
-    """Cases per second in interleaved rounds: a plain loop of the cases (the scenario alone,
-    nothing written), the engine in one process, then local clusters of 1..W workers (started anew
-    each round, before the clock), each engine writing its Parquet dataset; besides wall time, the
-    CPU time of every process of the run per case (docs/campaigns.md, Speed)."""
+    """Cases per second in interleaved rounds (docs/campaigns.md, Speed): a plain loop of the cases
+    (the scenario alone, nothing written), the engine in one process, then local clusters of 1..W
+    workers (started anew each round, before the clock), each engine writing its Parquet dataset;
+    besides wall time, the CPU time of every process of the run."""
     from dask.distributed import Client
 
+    if a.cases < 1 or a.rounds < 1 or a.workers < 1:
+        raise ValueError("bench: --cases, --rounds and --workers must be >= 1")
     spec = load(a.spec).with_cases(a.cases)
+    settings = {} if a.dask_defaults else engine.WORKER_CONFIG
     engines = ["plain loop", "engine, this process"] + [f"engine, {w} worker{'s' * (w > 1)}"
                                                          for w in range(1, a.workers + 1)]
     # The loop and the in-process engine run in a process of their own, as a user's script would
-    # (in this one, a local cluster's scheduler shares the interpreter), and only the cluster being
-    # timed exists (an idle one still takes CPU from the other vCPU).
-    alone = concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
-    runs = {e: [] for e in engines}  # per engine and round: (wall s, CPU s, summed case wall s)
-    try:
-        alone.submit(engine.time_cases, spec.with_cases(1), None).result()  # imports, before the clock
-        for k in range(a.rounds):
-            for i in [(j + k) % len(engines) for j in range(len(engines))]:  # each round's order rotated
-                name = engines[i]
-                with tempfile.TemporaryDirectory() as out:
-                    if i < 2:
+    # (in this one, a local cluster's scheduler shares the interpreter); every engine's processes
+    # are new each round and have run one case before the clock, so that none is warmer than the
+    # others; only the cluster being timed exists (an idle one still takes CPU from the other vCPU).
+    spawn = multiprocessing.get_context("spawn")
+    runs = {e: [] for e in engines}
+    for k in range(a.rounds):
+        for i in [(j + k) % len(engines) for j in range(len(engines))]:  # each round's order rotated
+            name = engines[i]
+            with tempfile.TemporaryDirectory() as out:
+                if i < 2:
+                    with concurrent.futures.ProcessPoolExecutor(1, mp_context=spawn) as alone, \
+                            tempfile.TemporaryDirectory() as warm:
+                        alone.submit(engine.time_cases, spec.with_cases(1), warm if i else None).result()  # off the clock
+                        time.sleep(1.0)
                         seconds, cpu, rows = alone.submit(engine.time_cases, spec, out if i else None).result()
-                    else:
-                        with engine._local_cluster(i - 1) as cluster, Client(cluster) as client:
-                            client.run(engine.time_cases, spec.with_cases(1), None)  # imports, off the clock
-                            time.sleep(1.0)  # the processes' start settles
-                            cpu, start = _cpu_seconds(), time.perf_counter()
-                            engine.run(spec, out, client=client, progress=False)
-                            seconds, cpu = time.perf_counter() - start, _cpu_seconds() - cpu
-                        rows = engine.read(out).to_dict("records")
-                if len(rows) != spec.cases:
-                    raise RuntimeError(f"{name}: {len(rows)} of {spec.cases} cases in the dataset")
-                runs[name].append((seconds, cpu, sum(r["wall_seconds"] for r in rows)))
-    finally:
-        alone.shutdown()
-    med = statistics.median
-    loop = runs["plain loop"]
-    results = []
-    for i, name in enumerate(engines):
-        workers = max(i - 1, 1)
-        r = runs[name]
-        results.append(dict(
-            engine=name, cases=spec.cases, rounds=a.rounds,
-            best_cases_per_s=max(spec.cases / s for s, _, _ in r),
-            median_cases_per_s=med([spec.cases / s for s, _, _ in r]),
-            # the same round's loop: the machine's drift cancels
-            median_wall_vs_loop=med([ls / s for (s, _, _), (ls, _, _) in zip(r, loop)]),
-            median_cpu_per_case_ms=med([1e3 * c / spec.cases for _, c, _ in r]),
-            median_cpu_vs_loop=med([c / lc for (_, c, _), (_, lc, _) in zip(r, loop)]),
-            # worker time not spent in a case: scheduling, transfers, idle ends, writes in this process
-            median_outside_cases=med([workers * s / w - 1 for s, _, w in r])))
+                else:
+                    with engine._local_cluster(i - 1, settings) as cluster, Client(cluster) as client:
+                        client.run(engine.time_cases, spec.with_cases(1), None)  # each worker, off the clock
+                        time.sleep(1.0)  # the processes' start settles
+                        processes = _processes()
+                        before, start = _cpu_seconds(processes), time.perf_counter()
+                        engine.run(spec, out, client=client, progress=False)
+                        seconds = time.perf_counter() - start
+                        cpu = sum(_cpu_seconds(processes)) - sum(before)
+                    rows = engine.read(out).to_dict("records")
+            if len(rows) != spec.cases:
+                raise RuntimeError(f"{name}: {len(rows)} of {spec.cases} cases in the dataset")
+            runs[name].append((seconds, cpu, sum(r["wall_seconds"] for r in rows), max(i - 1, 1)))
+    results = _summary(runs, spec.cases)
     if a.json:
-        print(json.dumps(dict(spec=spec.name, cores=os.cpu_count(), results=results), indent=1))
+        print(json.dumps(dict(spec=spec.name, cores=os.cpu_count(), dask_defaults=a.dask_defaults, results=results),
+                         indent=1))
         return 0
     print(f"{spec.name}: {spec.cases} cases per engine and round, {a.rounds} interleaved rounds, "
-          f"{os.cpu_count()} cores. Medians over the rounds of: cases/s, that against the same round's "
-          "plain loop, CPU time of all processes per case and against the loop's, worker time outside "
-          "the cases.")
-    print(f"  {'':22s} {'best/s':>7s} {'cases/s':>7s} {'x loop':>7s} {'CPU ms':>7s} {'x loop':>7s} {'outside':>8s}")
+          f"{os.cpu_count()} cores{', Dask defaults' if a.dask_defaults else ''}. Medians over the rounds of: "
+          "cases/s; time and CPU time (all processes) against the same round's plain loop; the workers' "
+          "time outside the cases.")
+    print(f"  {'':22s} {'best/s':>7s} {'cases/s':>7s} {'time':>7s} {'CPU ms':>7s} {'CPU':>7s} {'outside':>8s}")
     for r in results:
         print(f"  {r['engine']:22s} {r['best_cases_per_s']:7.2f} {r['median_cases_per_s']:7.2f} "
-              f"{r['median_wall_vs_loop']:7.3f} {r['median_cpu_per_case_ms']:7.1f} {r['median_cpu_vs_loop']:7.3f} "
+              f"{r['median_time_vs_loop']:7.3f} {r['median_cpu_per_case_ms']:7.1f} {r['median_cpu_vs_loop']:7.3f} "
               f"{100 * r['median_outside_cases']:7.1f}%")
     return 0
 
@@ -168,6 +181,8 @@ def main(argv=None):
     b.add_argument("--rounds", type=int, default=5, help="interleaved rounds (default 5)")
     b.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="up to this many workers")
     b.add_argument("--json", action="store_true", help="print the results as JSON")
+    b.add_argument("--dask-defaults", action="store_true",
+                   help="the clusters with Dask's default worker settings, not the engine's (WORKER_CONFIG)")
     b.set_defaults(func=_bench)
     a = p.parse_args(argv)
     if getattr(a, "scheduler", None) and a.workers is not None:

@@ -226,7 +226,9 @@ class Result:
 
 
 class _Chunker:
-    """Chunks sized to last about chunk_seconds from the measured time per case (or fixed)."""
+    """Chunks sized to last about chunk_seconds from the measured time per case (or fixed). With
+    several workers, guided towards the end: at most the remaining cases over twice the workers,
+    so that the last chunks are single cases and the workers finish together."""
 
     def __init__(self, spec, todo, workers):
         self.todo, self.workers, self.spec = collections.deque(todo), max(workers, 1), spec
@@ -248,18 +250,18 @@ class _Chunker:
         else:
             per_case = self.seconds / self.count if self.count else self.guess
             size = max(1, round(self.spec.chunk_seconds / max(per_case, 1e-6)))
-            # guided: towards the end chunks shrink to single cases, so that the workers finish together
-            size = min(size, max(1, math.ceil(len(self.todo) / (2 * self.workers))))
+            if self.workers > 1:
+                size = min(size, max(1, math.ceil(len(self.todo) / (2 * self.workers))))
         return [self.todo.popleft() for _ in range(min(size, len(self.todo)))]
 
 
 # A case holds the GIL for most of its run (the plant loop is Python calling spart), and each
-# wake-up of a worker's event loop takes the GIL from it: with Dask's defaults (the statistical
-# profiler every 10 ms, event-loop ticks every 20 ms, memory and system monitors) a case ran about
-# 15 % slower in a worker than alone, with these about 1 % (docs/performance.md, Campaigns); the
-# idle scheduler's CPU falls from about 5 % of a core to 1 %. What is given up: the dashboard's
-# profiles, and memory limits checked each second rather than ten times. Workers of an existing
-# cluster take the same settings from their environment (docs/campaigns.md).
+# wake-up of a worker's event loop takes the GIL from it. With Dask's defaults (the statistical
+# profiler every 10 ms, event-loop ticks every 20 ms, memory and system monitors) a case took
+# 1.1 to 1.6 times as long in a worker as alone; with these, about 1 % longer (docs/performance.md,
+# Campaigns). What is given up: the dashboard's profiles, and memory limits checked each second
+# rather than ten times. Workers of an existing cluster take the same settings from their
+# environment (worker_environment(), docs/campaigns.md).
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
@@ -274,19 +276,22 @@ def worker_environment():
             for key, value in WORKER_CONFIG.items()}
 
 
-def _local_cluster(workers):
+def _local_cluster(workers, settings=WORKER_CONFIG):
+    """A LocalCluster of `workers` single-threaded processes on loopback, with `settings` ({} for
+    Dask's defaults: the bench compares them)."""
     import copy
     import logging
 
     import dask
     from dask.distributed import LocalCluster
 
-    # The scheduler (in this process) reads it as it starts; each nanny hands the worker it starts,
-    # a restarted one too, the config it is given: a whole copy, since it merges only the top level.
-    with dask.config.set(WORKER_CONFIG):
+    # The scheduler (in this process) reads the settings as it starts. Each nanny hands the worker
+    # it starts, a restarted one too, the config it was given merged over the top level of its own:
+    # so a copy of the whole "distributed" section, as set here.
+    with dask.config.set(settings):
+        distributed = copy.deepcopy(dask.config.get("distributed"))
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                            dashboard_address=":0", silence_logs=logging.ERROR,
-                            config=copy.deepcopy(dask.config.config))
+                            dashboard_address=":0", silence_logs=logging.ERROR, config={"distributed": distributed})
 
 
 def run(spec: Spec, out, cases=None, workers=None, scheduler=None, client=None, resume=False, progress=True,
