@@ -543,12 +543,14 @@ def test_bench_times_every_engine(reference, capsys):
 def test_bench_summary_pairs_each_round_with_its_loop():
     """Two rounds at different machine speeds: each engine's ratio is taken against the same
     round's loop (1.1 in both), not across rounds."""
-    runs = {"plain loop": [(10.0, 9.0, 9.9, 1), (20.0, 18.0, 19.8, 1)],
-            "engine, 2 workers": [(6.0, 11.0, 11.0, 2), (12.0, 22.0, 22.0, 2)],
-            "engine, 1 worker": [(11.0, 9.9, 10.89, 1), (22.0, 19.8, 21.78, 1)]}
+    runs = {"plain loop": [(10.0, 9.0, 9.9, 1, 0.0), (20.0, 18.0, 19.8, 1, 0.0)],
+            "engine, 2 workers": [(6.0, 11.0, 11.0, 2, 0.5), (12.0, 22.0, 22.0, 2, 1.0)],
+            "engine, 1 worker": [(11.0, 9.9, 10.89, 1, 0.45), (22.0, 19.8, 21.78, 1, 0.9)]}
     loop, two, one = cli._summary(runs, cases=10)
     assert loop["median_time_vs_loop"] == 1.0 and loop["median_cases_per_s"] == 0.75
     assert one["median_time_vs_loop"] == pytest.approx(1.1) and one["median_cpu_vs_loop"] == pytest.approx(1.1)
+    assert one["median_worker_cpu_vs_loop"] == pytest.approx(1.05)
+    assert one["median_this_process_cpu_per_case_ms"] == pytest.approx(67.5)
     assert one["median_outside_cases"] == pytest.approx(1 / 0.99 - 1)
     assert two["median_time_vs_loop"] == pytest.approx(0.6) and two["best_cases_per_s"] == pytest.approx(10 / 6)
     assert two["median_outside_cases"] == pytest.approx(12 / 11 - 1)

@@ -76,18 +76,22 @@ def _cpu_seconds(processes):
 
 def _summary(runs, cases):
     """Per engine, medians over the rounds from runs[engine] = [(wall s, CPU s, summed case wall s,
-    workers) per round], each against the same round's plain loop (the first engine), so that the
-    machine's drift cancels: time_vs_loop (above 1: slower than the loop), cpu_vs_loop, and
-    outside_cases, the workers' time not spent in a case (scheduling, transfers, the idle end)."""
+    workers, CPU s of this process) per round], each against the same round's plain loop (the
+    first engine), so that the machine's drift cancels: time_vs_loop (above 1: slower than the
+    loop), cpu_vs_loop (every process), worker_cpu_vs_loop (the processes that ran the cases),
+    this process's CPU per case (a local cluster's client and scheduler), and outside_cases, the
+    workers' time not spent in a case (scheduling, transfers, the idle end)."""
     med = statistics.median
     loop = next(iter(runs.values()))
     return [dict(engine=name, cases=cases, rounds=len(r),
-                 best_cases_per_s=max(cases / s for s, _, _, _ in r),
-                 median_cases_per_s=med([cases / s for s, _, _, _ in r]),
-                 median_time_vs_loop=med([s / ls for (s, _, _, _), (ls, _, _, _) in zip(r, loop)]),
-                 median_cpu_per_case_ms=med([1e3 * c / cases for _, c, _, _ in r]),
-                 median_cpu_vs_loop=med([c / lc for (_, c, _, _), (_, lc, _, _) in zip(r, loop)]),
-                 median_outside_cases=med([w * s / inside - 1 for s, _, inside, w in r]))
+                 best_cases_per_s=max(cases / x[0] for x in r),
+                 median_cases_per_s=med([cases / x[0] for x in r]),
+                 median_time_vs_loop=med([x[0] / lx[0] for x, lx in zip(r, loop)]),
+                 median_cpu_per_case_ms=med([1e3 * x[1] / cases for x in r]),
+                 median_cpu_vs_loop=med([x[1] / lx[1] for x, lx in zip(r, loop)]),
+                 median_worker_cpu_vs_loop=med([(x[1] - x[4]) / lx[1] for x, lx in zip(r, loop)]),
+                 median_this_process_cpu_per_case_ms=med([1e3 * x[4] / cases for x in r]),
+                 median_outside_cases=med([x[3] * x[0] / x[2] - 1 for x in r]))
             for name, r in runs.items()]
 
 
@@ -120,6 +124,7 @@ def _bench(a):
                         alone.submit(engine.time_cases, spec.with_cases(1), warm if i else None).result()  # off the clock
                         time.sleep(1.0)
                         seconds, cpu, rows = alone.submit(engine.time_cases, spec, out if i else None).result()
+                        client_cpu = 0.0
                 else:
                     with engine._local_cluster(i - 1, settings) as cluster, Client(cluster) as client:
                         client.run(engine.time_cases, spec.with_cases(1), None)  # each worker, off the clock
@@ -128,11 +133,12 @@ def _bench(a):
                         before, start = _cpu_seconds(processes), time.perf_counter()
                         engine.run(spec, out, client=client, progress=False)
                         seconds = time.perf_counter() - start
-                        cpu = sum(_cpu_seconds(processes)) - sum(before)
+                        after = _cpu_seconds(processes)
+                        cpu, client_cpu = sum(after) - sum(before), after[0] - before[0]
                     rows = engine.read(out).to_dict("records")
             if len(rows) != spec.cases:
                 raise RuntimeError(f"{name}: {len(rows)} of {spec.cases} cases in the dataset")
-            runs[name].append((seconds, cpu, sum(r["wall_seconds"] for r in rows), max(i - 1, 1)))
+            runs[name].append((seconds, cpu, sum(r["wall_seconds"] for r in rows), max(i - 1, 1), client_cpu))
     results = _summary(runs, spec.cases)
     if a.json:
         print(json.dumps(dict(spec=spec.name, cores=os.cpu_count(), dask_defaults=a.dask_defaults, results=results),
@@ -140,13 +146,14 @@ def _bench(a):
         return 0
     print(f"{spec.name}: {spec.cases} cases per engine and round, {a.rounds} interleaved rounds, "
           f"{os.cpu_count()} cores{', Dask defaults' if a.dask_defaults else ''}. Medians over the rounds of: "
-          "cases/s; time and CPU time (all processes) against the same round's plain loop; the workers' "
-          "time outside the cases.")
-    print(f"  {'':22s} {'best/s':>7s} {'cases/s':>7s} {'time':>7s} {'CPU ms':>7s} {'CPU':>7s} {'outside':>8s}")
+          "cases/s; time, CPU time of all processes and of the workers against the same round's plain "
+          "loop; this process's CPU per case (client, scheduler); the workers' time outside the cases.")
+    print(f"  {'':22s} {'best/s':>7s} {'cases/s':>7s} {'time':>7s} {'CPU':>7s} {'workers':>7s} {'here ms':>7s} "
+          f"{'outside':>8s}")
     for r in results:
         print(f"  {r['engine']:22s} {r['best_cases_per_s']:7.2f} {r['median_cases_per_s']:7.2f} "
-              f"{r['median_time_vs_loop']:7.3f} {r['median_cpu_per_case_ms']:7.1f} {r['median_cpu_vs_loop']:7.3f} "
-              f"{100 * r['median_outside_cases']:7.1f}%")
+              f"{r['median_time_vs_loop']:7.3f} {r['median_cpu_vs_loop']:7.3f} {r['median_worker_cpu_vs_loop']:7.3f} "
+              f"{r['median_this_process_cpu_per_case_ms']:7.1f} {100 * r['median_outside_cases']:7.1f}%")
     return 0
 
 
