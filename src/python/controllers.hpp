@@ -18,29 +18,18 @@ struct PyMap {
   Sizes sizes;
   MapX map;
 };
-struct PyRmrc {
-  PyRmrc(const PyModel& m, const RmrcX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
+/// A controller of the C++ API with the options it was built with and the model's sizes (to
+/// check inputs against), one per bound class.
+template <class Controller>
+struct PyController {
+  PyController(const PyModel& m, const typename Controller::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
   Sizes sizes;
-  RmrcX::Options options;
-  RmrcX controller;
+  typename Controller::Options options;
+  Controller controller;
 };
-struct PyManeuver {
-  PyManeuver(const PyModel& m, const ManeuverX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  ManeuverX::Options options;
-  ManeuverX controller;
-};
-struct PyTranspose {
-  PyTranspose(const PyModel& m, const TransposeX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  TransposeX::Options options;
-  TransposeX controller;
-};
-struct PyTorque {
-  PyTorque(const PyModel& m, const TorqueX::Options& o) : sizes(m), options(o), controller(m.model(), o) {}
-  Sizes sizes;
-  TorqueX::Options options;
-  TorqueX controller;
-};
+using PyRmrc = PyController<RmrcX>;
+using PyManeuver = PyController<ManeuverX>;
+using PyTranspose = PyController<TransposeX>;
+using PyTorque = PyController<TorqueX>;
 
 }  // namespace spart::python
